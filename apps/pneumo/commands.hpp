@@ -1,0 +1,18 @@
+// The subcommands of `pneumo`. Each registers itself on the app and returns its subcommand and
+// the function that runs it, which returns the process exit code.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace pneumo::apps {
+
+struct Command {
+  CLI::App* subcommand;
+  std::function<int()> run;
+};
+
+Command AddSimulateCommand(CLI::App* app);
+
+}  // namespace pneumo::apps

@@ -1,0 +1,32 @@
+// `pneumo`: from rig logs to certified, validated gains. Errors a user can cause become one line
+// on stderr and exit code 2.
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"pneumo " PNEUMO_VERSION
+               ": second-order sliding-mode control of an electropneumatic axis\n"
+               "(Laghrouche, Smaoui, Brun, Plestan). Run 'pneumo COMMAND --help' for each command."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(PNEUMO_VERSION));
+  const std::vector<pneumo::apps::Command> commands = {
+      pneumo::apps::AddSimulateCommand(&app),
+  };
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (const auto& command : commands)
+      if (command.subcommand->parsed()) return command.run();
+  } catch (const std::exception& e) {
+    std::cerr << "pneumo: " << e.what() << "\n";
+    return 2;
+  }
+  return 2;
+}

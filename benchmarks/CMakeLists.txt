@@ -1,0 +1,7 @@
+file(GLOB PNEUMO_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
+foreach(source ${PNEUMO_BENCH_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(pneumo_${name} ${source})
+  target_link_libraries(pneumo_${name} PRIVATE pneumo::validate benchmark::benchmark)
+  target_compile_definitions(pneumo_${name} PRIVATE PNEUMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,5 @@
+file(GLOB PNEUMO_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(pneumo_model ${PNEUMO_MODEL_SOURCES})
+add_library(pneumo::model ALIAS pneumo_model)
+target_include_directories(pneumo_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pneumo_model PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

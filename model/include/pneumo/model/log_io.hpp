@@ -1,0 +1,39 @@
+// Rig logs, `pneumo.log/1` (CSV, formats.md): metadata lines, one header with units, one row per
+// sample. Values are converted to SI on reading; files are written in SI.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace pneumo::model {
+
+struct RigLog {
+  // Every `# key: value` line after the schema line, in file order (known and unknown keys).
+  std::vector<std::pair<std::string, std::string>> metadata;
+  // The known keys, parsed (absent -> nullopt).
+  std::optional<double> mass_kg, supply_pressure_Pa, exhaust_pressure_Pa, temperature_K,
+      sample_time_s;
+  std::optional<std::string> rig;
+
+  // Required columns.
+  std::vector<double> t_s, u_V, p_P_Pa, p_N_Pa, y_m;
+  // Optional columns: empty when the file has none.
+  std::vector<double> v_m_s, a_m_s2, y_ref_m;
+
+  std::size_t size() const { return t_s.size(); }
+};
+
+// Throws FormatError naming file, line and column: missing schema line or column, unknown unit,
+// non-number, NaN/Inf, time not strictly increasing, pressure <= 0, empty data.
+RigLog ReadLog(const std::string& path);
+// Parses text already in memory; `name` is used in error messages.
+RigLog ParseLog(const std::string& text, const std::string& name);
+
+// Writes t[s],u[V],p_P[Pa],p_N[Pa],y[m] plus the optional columns that are not empty, with enough
+// digits to round-trip. Known metadata fields are written from the parsed values.
+void WriteLog(const std::string& path, const RigLog& log);
+std::string FormatLog(const RigLog& log);
+
+}  // namespace pneumo::model

@@ -1,0 +1,64 @@
+// The plant of eq. 1-4 itself, with a "true" parameter set (usually the nominal model perturbed
+// inside a box), Coulomb friction that sticks, and the sampled sensors.
+#pragma once
+
+#include <cstdint>
+
+#include "pneumo/model/params.hpp"
+#include "pneumo/model/plant.hpp"
+#include "pneumo/model/sensors.hpp"
+#include "pneumo/model/stick_slip.hpp"
+
+namespace pneumo::model {
+
+// A state at rest at y with S_P p_P - S_N p_N = F_ext and (p_P + p_N) / 2 halfway between the
+// exhaust and supply pressures.
+State RestState(const Model& model, double y_m);
+
+struct ModelPlantOptions {
+  double sample_time_s{0.004};
+  double max_step_s{1.0e-3};  // RK4 step between samples (accuracy: see tests/model)
+  SensorOptions sensors;
+  std::uint64_t seed{1};
+};
+
+class ModelPlant final : public Plant {
+ public:
+  ModelPlant(const Model& truth, const ModelPlantOptions& options);
+  ModelPlant(const ModelPlant&) = delete;  // params_ views truth_
+  ModelPlant& operator=(const ModelPlant&) = delete;
+
+  void Reset(double y_m) override;
+  Measurement Measure() override;
+  void Advance(double u_V, double duration_s) override;
+  State true_state() const override { return state_; }
+  double time_s() const override { return time_s_; }
+  Motion motion() const { return motion_; }
+  // Sets the true state directly (tests).
+  void set_state(const State& x, Motion motion) { state_ = x; motion_ = motion; }
+
+  // The hybrid system seen by IntegrateStickSlip, with the input held at u_V.
+  struct System {
+    using State = model::State;
+    const ActuatorParams<double>* params;
+    double dry_friction_N;
+    double u_V;
+    double stroke_m;
+    State Rate(const State& x, Motion motion) const;
+    double DriveForce(const State& x) const { return model::DriveForce(*params, x); }
+    double BreakawayForce(const State&) const { return dry_friction_N; }
+    double lower_stop_m() const { return -0.5 * stroke_m; }
+    double upper_stop_m() const { return 0.5 * stroke_m; }
+  };
+
+ private:
+  Model truth_;
+  ActuatorParams<double> params_;
+  ModelPlantOptions options_;
+  Sensors sensors_;
+  State state_{};
+  Motion motion_{Motion::kStuck};
+  double time_s_{};
+};
+
+}  // namespace pneumo::model

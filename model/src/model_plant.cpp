@@ -1,0 +1,55 @@
+#include "pneumo/model/model_plant.hpp"
+
+#include "pneumo/model/errors.hpp"
+
+namespace pneumo::model {
+
+State RestState(const Model& model, double y_m) {
+  const double S_P = model.geometry.area_P_m2, S_N = model.geometry.area_N_m2;
+  const double mean = 0.5 * (model.supply_pressure_Pa + model.exhaust_pressure_Pa);
+  // S_P p_P - S_N p_N = F_ext with p_P + p_N = 2 mean.
+  const double p_P = (model.mechanics.external_force_N + 2.0 * S_N * mean) / (S_P + S_N);
+  return {p_P, 2.0 * mean - p_P, 0.0, y_m};
+}
+
+State ModelPlant::System::Rate(const State& x, Motion motion) const {
+  if (motion == Motion::kStuck) {
+    State d = Derivative(*params, u_V, State{x.p_P_Pa, x.p_N_Pa, 0.0, x.y_m}, 0.0);
+    d.v_m_s = 0.0;
+    d.y_m = 0.0;
+    return d;
+  }
+  return Derivative(*params, u_V, x, Direction(motion) * dry_friction_N);
+}
+
+ModelPlant::ModelPlant(const Model& truth, const ModelPlantOptions& options)
+    : truth_(truth),
+      params_(ParamsOf(truth_)),
+      options_(options),
+      sensors_(options.sensors, options.sample_time_s, options.seed) {
+  PNEUMO_THROW_UNLESS(options.max_step_s > 0.0 && options.sample_time_s > 0.0,
+                      "ModelPlant: steps must be positive");
+  Reset(0.0);
+}
+
+void ModelPlant::Reset(double y_m) {
+  state_ = RestState(truth_, y_m);
+  motion_ = Motion::kStuck;
+  time_s_ = 0.0;
+  sensors_.Reset(state_);
+}
+
+Measurement ModelPlant::Measure() {
+  Measurement m = sensors_.Sample(time_s_, state_);
+  const double half = 0.5 * truth_.geometry.stroke_m;
+  if (state_.y_m >= half || state_.y_m <= -half) m.status |= kStatusEndStop;
+  return m;
+}
+
+void ModelPlant::Advance(double u_V, double duration_s) {
+  const System system{&params_, truth_.mechanics.dry_friction_N, u_V, truth_.geometry.stroke_m};
+  IntegrateStickSlip(system, duration_s, options_.max_step_s, &state_, &motion_);
+  time_s_ += duration_s;
+}
+
+}  // namespace pneumo::model

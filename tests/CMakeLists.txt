@@ -1,0 +1,21 @@
+include(GoogleTest)
+
+# One test executable per stage folder: tests/<stage>/*_test.cpp -> pneumo_<stage>_tests.
+function(pneumo_add_tests stage)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(pneumo_${stage}_tests ${sources})
+  target_link_libraries(pneumo_${stage}_tests PRIVATE ${ARGN} GTest::gmock GTest::gtest_main)
+  target_include_directories(pneumo_${stage}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(pneumo_${stage}_tests PRIVATE
+    PNEUMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PNEUMO_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(pneumo_${stage}_tests DISCOVERY_TIMEOUT 60)
+endfunction()
+
+pneumo_add_tests(model pneumo::model)
+pneumo_add_tests(rig pneumo::rig)
+pneumo_add_tests(validate pneumo::validate)
+pneumo_add_tests(apps pneumo::model)
