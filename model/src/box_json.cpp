@@ -1,0 +1,33 @@
+#include "json_fields.hpp"
+#include "pneumo/model/json_io.hpp"
+
+namespace pneumo::model {
+
+UncertaintyBox BoxFromJson(const nlohmann::json& j,
+                           const std::string& name,
+                           const std::string& pointer) {
+  const detail::JsonObject root(j, name, pointer);
+  root.ExpectSchema("pneumo.box/1");
+  constexpr bool kOpen = true;
+  UncertaintyBox box;
+  box.viscous_rel = root.InRange("viscous_rel", 0.0, 1.0, kOpen);
+  // Dry friction may vanish entirely (factor 0); the other parameters may not.
+  box.dry_friction_rel = root.InRange("dry_friction_rel", 0.0, 1.0);
+  box.phi_rel = root.InRange("phi_rel", 0.0, 1.0, kOpen);
+  box.psi_rel = root.InRange("psi_rel", 0.0, 1.0, kOpen);
+  box.mass_rel = root.InRange("mass_rel", 0.0, 1.0, kOpen);
+  box.dry_friction_rate_N_per_s = root.NonNegative("dry_friction_rate_N_per_s");
+  return box;
+}
+
+nlohmann::json ToJson(const UncertaintyBox& box) {
+  return {{"schema", "pneumo.box/1"},
+          {"viscous_rel", box.viscous_rel},
+          {"dry_friction_rel", box.dry_friction_rel},
+          {"phi_rel", box.phi_rel},
+          {"psi_rel", box.psi_rel},
+          {"mass_rel", box.mass_rel},
+          {"dry_friction_rate_N_per_s", box.dry_friction_rate_N_per_s}};
+}
+
+}  // namespace pneumo::model

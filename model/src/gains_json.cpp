@@ -1,0 +1,42 @@
+#include "json_fields.hpp"
+#include "pneumo/model/json_io.hpp"
+
+namespace pneumo::model {
+
+Gains GainsFromJson(const nlohmann::json& j, const std::string& name) {
+  const detail::JsonObject root(j, name, "");
+  root.ExpectSchema("pneumo.gains/1");
+  Gains g;
+  const detail::JsonObject controller = root.Object("controller");
+  g.controller.law = controller.String("law");
+  if (g.controller.law != "twisting") {
+    controller.Fail("law", "expected \"twisting\", found \"" + g.controller.law + "\"");
+  }
+  // alpha_m < alpha_M is a condition of the law (checked with the certificate), not of the file.
+  g.controller.alpha_m = controller.Positive("alpha_m");
+  g.controller.alpha_M = controller.Positive("alpha_M");
+  g.controller.lambda_per_s = controller.Positive("lambda_per_s");
+  g.controller.sample_time_s = controller.Positive("sample_time_s");
+  g.controller.u_max_V = controller.Positive("u_max_V");
+  g.model = ModelFromJson(root.Object("model").value(), name, "/model");
+  g.certificate = root.Verbatim("certificate");
+  g.validation = root.Verbatim("validation");
+  return g;
+}
+
+nlohmann::json ToJson(const Gains& g) {
+  nlohmann::json j = {{"schema", "pneumo.gains/1"},
+                      {"controller",
+                       {{"law", g.controller.law},
+                        {"alpha_m", g.controller.alpha_m},
+                        {"alpha_M", g.controller.alpha_M},
+                        {"lambda_per_s", g.controller.lambda_per_s},
+                        {"sample_time_s", g.controller.sample_time_s},
+                        {"u_max_V", g.controller.u_max_V}}},
+                      {"model", ToJson(g.model)}};
+  if (!g.certificate.is_null()) j["certificate"] = g.certificate;
+  if (!g.validation.is_null()) j["validation"] = g.validation;
+  return j;
+}
+
+}  // namespace pneumo::model
