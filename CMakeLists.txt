@@ -30,8 +30,15 @@ find_package(Threads REQUIRED)
 
 add_compile_definitions(PNEUMO_VERSION="${PROJECT_VERSION}")
 
+# Stages: apps -> stages -> model, no cycles. A stage folder joins the build once it has sources.
 add_subdirectory(model)
 add_subdirectory(rig)
+foreach(stage identify synthesize runtime)
+  file(GLOB stage_sources ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/src/*.cpp)
+  if(stage_sources)
+    add_subdirectory(${stage})
+  endif()
+endforeach()
 add_subdirectory(validate)
 add_subdirectory(apps)
 

@@ -1,6 +1,17 @@
 file(GLOB PNEUMO_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pneumo/*.cpp)
 add_executable(pneumo ${PNEUMO_CLI_SOURCES})
 target_link_libraries(pneumo PRIVATE pneumo::validate CLI11::CLI11)
+foreach(stage identify synthesize runtime)
+  if(TARGET pneumo::${stage})
+    target_link_libraries(pneumo PRIVATE pneumo::${stage})
+  endif()
+endforeach()
+# pneumo-run: the bench controller (runtime issue).
+file(GLOB PNEUMO_RUN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pneumo_run/*.cpp)
+if(PNEUMO_RUN_SOURCES AND TARGET pneumo::runtime)
+  add_executable(pneumo-run ${PNEUMO_RUN_SOURCES})
+  target_link_libraries(pneumo-run PRIVATE pneumo::runtime pneumo::rig CLI11::CLI11)
+endif()
 
 file(GLOB PNEUMO_RIG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pneumo_rig/*.cpp)
 if(PNEUMO_RIG_CLI_SOURCES)

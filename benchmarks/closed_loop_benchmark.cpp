@@ -11,7 +11,7 @@ namespace {
 
 void BM_ClosedLoopPaperTrajectory(benchmark::State& state) {
   const pneumo::model::Gains gains =
-      pneumo::model::ReadGains(PNEUMO_SOURCE_DIR "/data/gains_smooth.json");
+      pneumo::model::ReadGains(PNEUMO_SOURCE_DIR "/data/gains_hand_tuned.json");
   const pneumo::model::Trajectory trajectory =
       pneumo::model::PaperTrajectory(gains.model.geometry.stroke_m);
   pneumo::model::ModelPlantOptions options;

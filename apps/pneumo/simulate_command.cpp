@@ -93,7 +93,7 @@ Command AddSimulateCommand(CLI::App* app) {
   CLI::App* cmd = app->add_subcommand(
       "simulate",
       "Run the law of a gains file in closed loop on the paper's trajectory and print tracking\n"
-      "metrics. Example:\n  pneumo simulate data/gains_smooth.json --plant rig --mass 17 --log run.csv");
+      "metrics. Example:\n  pneumo simulate data/gains_hand_tuned.json --plant rig --mass 17 --log run.csv");
   cmd->add_option("gains", args->gains_path, "pneumo.gains/1 file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--plant", args->plant, "model: the gains' nominal model; rig: the virtual rig")
       ->check(CLI::IsMember({"model", "rig"}));

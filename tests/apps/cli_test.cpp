@@ -1,0 +1,99 @@
+// End-to-end: the CLIs as a user runs them.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "pneumo/model/log_io.hpp"
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Output {
+  int exit_code;
+  std::string out;  // stdout and stderr together
+};
+
+Output RunCommand(const std::string& command) {
+  const std::string full = command + " 2>&1";
+  FILE* pipe = popen(full.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+const std::string kPneumo = PNEUMO_BINARY_DIR "/apps/pneumo";
+const std::string kRig = PNEUMO_BINARY_DIR "/apps/pneumo-rig";
+const std::string kData = PNEUMO_SOURCE_DIR "/data";
+
+std::filesystem::path TempDir() {
+  auto dir = std::filesystem::temp_directory_path() /
+             ("pneumo_cli_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+              "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(SimulateCommand, PrintsMetricsAsJsonForTheSampleGains) {
+  const Output r = RunCommand(kPneumo + " simulate " + kData + "/gains_hand_tuned.json --json --seed 3");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("samples").get<int>(), 1141);  // the paper trajectory at 4 ms
+  // The paper's rig reached 2.12 mm max and 86 um steady state; its own model must not be worse.
+  EXPECT_LT(j.at("max_error_m").get<double>(), 2.12e-3);
+  EXPECT_LT(j.at("steady_state_error_m").get<double>(), 86e-6);
+  EXPECT_EQ(j.at("plant").get<std::string>(), "model");
+}
+
+TEST(SimulateCommand, WritesTheRunAsALogWithReference) {
+  const auto dir = TempDir();
+  const std::string log = (dir / "run.csv").string();
+  const Output r = RunCommand(kPneumo + " simulate " + kData + "/gains_hand_tuned.json --plant rig --mass 17 --log " + log);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("max |e| during moves"));
+  const pneumo::model::RigLog read = pneumo::model::ReadLog(log);
+  EXPECT_EQ(read.size(), 1141u);
+  EXPECT_EQ(read.y_ref_m.size(), read.size());
+  EXPECT_EQ(*read.mass_kg, 17.0);
+}
+
+TEST(SimulateCommand, ABadGainsFileIsOneLineNamingTheField) {
+  const auto dir = TempDir();
+  const std::string bad = (dir / "bad.json").string();
+  std::ofstream(bad) << R"({"schema": "pneumo.gains/0"})";
+  const Output r = RunCommand(kPneumo + " simulate " + bad);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.out, HasSubstr("bad.json"));
+  EXPECT_THAT(r.out, HasSubstr("/schema"));
+  EXPECT_THAT(r.out, HasSubstr("pneumo: "));
+}
+
+TEST(Cli, HelpShowsAnExample) {
+  for (const std::string& cmd : {kPneumo + " simulate --help", kRig + " record --help",
+                                 kRig + " flow --help"}) {
+    const Output r = RunCommand(cmd);
+    EXPECT_EQ(r.exit_code, 0) << cmd;
+    EXPECT_THAT(r.out, HasSubstr("xample")) << cmd;
+  }
+}
+
+TEST(RigCommand, RecordsALogThatTheReaderAccepts) {
+  const auto dir = TempDir();
+  const std::string out = (dir / "rec.csv").string();
+  const Output r = RunCommand(kRig + " record --experiment tracking --duration 4 --seed 9 -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const pneumo::model::RigLog log = pneumo::model::ReadLog(out);
+  EXPECT_EQ(log.size(), 1000u);  // 4 s at 4 ms: t = 0, 0.004, ..., 3.996 s
+  EXPECT_FALSE(log.v_m_s.empty());
+  EXPECT_FALSE(log.y_ref_m.empty());
+}
+
+}  // namespace
