@@ -12,7 +12,13 @@ function(pneumo_add_tests stage)
   target_compile_definitions(pneumo_${stage}_tests PRIVATE
     PNEUMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PNEUMO_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(pneumo_${stage}_tests DISCOVERY_TIMEOUT 60)
+  # Real-time loopback tests keep their 4 ms deadlines only when nothing runs beside them.
+  if(stage STREQUAL "runtime")
+    gtest_discover_tests(pneumo_${stage}_tests DISCOVERY_TIMEOUT 60
+                         PROPERTIES RUN_SERIAL TRUE LABELS realtime)
+  else()
+    gtest_discover_tests(pneumo_${stage}_tests DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 pneumo_add_tests(model pneumo::model)
@@ -31,4 +37,9 @@ if(TARGET pneumo_apps_tests)
   if(TARGET pneumo-rig)
     add_dependencies(pneumo_apps_tests pneumo-rig)
   endif()
+endif()
+
+# The runtime's end-to-end tests run pneumo-rig serve and pneumo-run.
+if(TARGET pneumo_runtime_tests)
+  add_dependencies(pneumo_runtime_tests pneumo-run pneumo-rig)
 endif()

@@ -14,6 +14,7 @@ void AddRecordCommand(CLI::App* app);
 void AddFlowCommand(CLI::App* app);
 void AddNominalModelCommand(CLI::App* app);
 void AddDefaultsCommand(CLI::App* app);
+void AddServeCommand(CLI::App* app);  // serve_command.cpp (runtime issue)
 }  // namespace pneumo::rig_cli
 
 int main(int argc, char** argv) {
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   pneumo::rig_cli::AddFlowCommand(&app);
   pneumo::rig_cli::AddNominalModelCommand(&app);
   pneumo::rig_cli::AddDefaultsCommand(&app);
+  pneumo::rig_cli::AddServeCommand(&app);
   try {
     app.parse(argc, argv);  // runs the chosen subcommand's callback
   } catch (const CLI::CallForHelp& e) {

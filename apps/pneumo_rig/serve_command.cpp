@@ -1,0 +1,120 @@
+// `pneumo-rig serve`: the virtual rig as a real-time pneumo.bench/1 bench over UDP.
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
+#include <atomic>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "pneumo/rig/bench_server.hpp"
+#include "pneumo/rig/rig_params.hpp"
+
+namespace pneumo::rig_cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnSignal(int) { g_interrupted.store(true); }
+
+struct ServeArgs {
+  std::string host{"127.0.0.1"};
+  int port{5555};
+  std::string rig_path;
+  bool rt{false};
+  rig::BenchServerOptions options;
+};
+
+void RunServe(ServeArgs* args) {
+  const rig::RigParams params =
+      args->rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args->rig_path);
+  args->options.host = args->host;
+  args->options.port = static_cast<std::uint16_t>(args->port);
+  rig::BenchServer server(params, args->options);
+  if (args->rt) {
+    sched_param param{};
+    param.sched_priority = 80;
+    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+      std::fprintf(stderr, "pneumo-rig serve: --rt: SCHED_FIFO or locked memory refused (%s): "
+                   "serving with normal scheduling\n", std::strerror(errno));
+    }
+  }
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  // The first line is read by scripts and tests (the port, when --port 0 chose one).
+  std::printf("pneumo-rig serve: listening on udp://%s:%u (sample time %g s, watchdog %d samples)\n",
+              args->host.c_str(), static_cast<unsigned>(server.port()), params.sample_time_s,
+              args->options.watchdog_samples);
+  std::fflush(stdout);
+  const rig::BenchServerResult r = server.Run(&g_interrupted);
+  std::printf(
+      "pneumo-rig serve: %s; %llu samples sent, %llu commands applied, dropped: %llu wrong size, "
+      "%llu wrong magic, %llu non-finite, %llu old seq; watchdog held u = 0 for %llu samples; "
+      "injected: %llu drops, %llu delays\n",
+      r.end.c_str(), static_cast<unsigned long long>(r.samples_sent),
+      static_cast<unsigned long long>(r.commands_applied),
+      static_cast<unsigned long long>(r.dropped_wrong_size),
+      static_cast<unsigned long long>(r.dropped_wrong_magic),
+      static_cast<unsigned long long>(r.dropped_non_finite),
+      static_cast<unsigned long long>(r.dropped_old_seq),
+      static_cast<unsigned long long>(r.watchdog_samples),
+      static_cast<unsigned long long>(r.injected_drops),
+      static_cast<unsigned long long>(r.injected_delays));
+}
+
+}  // namespace
+
+void AddServeCommand(CLI::App* app) {
+  auto args = std::make_shared<ServeArgs>();
+  rig::BenchServerOptions& o = args->options;
+  CLI::App* sub = app->add_subcommand(
+      "serve",
+      "Serve the virtual rig as a pneumo.bench/1 bench over UDP: the clock master, in real time\n"
+      "at the rig's sample time, with the watchdog of formats.md (u = 0 after 3 samples without\n"
+      "a command). Waits for a controller's first command, serves one session, then exits.");
+  sub->add_option("--host", args->host, "Address to bind (numeric IPv4)")->capture_default_str();
+  sub->add_option("--port", args->port, "UDP port (0: an ephemeral one, printed on the first line)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  sub->add_option("--rig", args->rig_path, "Rig parameters, pneumo.rig/1 JSON (default: built-in)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--seed", o.seed, "Seed of the sensor noise and the fault draws")
+      ->capture_default_str();
+  sub->add_option("--duration", o.duration_s, "Session length [s] (0: until the controller stops)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--connect-timeout", o.connect_timeout_s,
+                  "Give up when no controller connects within this [s] (0: wait forever)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--initial-position", o.initial_position_m, "Carriage position at start [m]")
+      ->capture_default_str();
+  sub->add_option("--watchdog", o.watchdog_samples, "Samples without a command before u = 0")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_flag("--rt", args->rt, "Ask for SCHED_FIFO and locked memory (says so when refused)");
+  auto* faults = sub->add_option_group("Fault injection");
+  faults->add_option("--drop-fraction", o.faults.drop_fraction,
+                     "Drop this fraction of datagrams, each way")
+      ->check(CLI::Range(0.0, 1.0));
+  faults->add_option("--delay-fraction", o.faults.delay_fraction,
+                     "Send this fraction of measurements --delay-ms late")
+      ->check(CLI::Range(0.0, 1.0));
+  faults->add_option("--delay-ms", o.faults.delay_ms, "Delay of the delayed measurements [ms]")
+      ->check(CLI::NonNegativeNumber);
+  faults->add_option("--nan-after", o.faults.nan_after, "From this seq on, send p_P = NaN");
+  faults->add_option("--freeze-after", o.faults.freeze_after,
+                     "From this seq on, repeat the sensors' previous values");
+  faults->add_option("--stop-after", o.faults.stop_after, "Go silent after sending this seq");
+  sub->footer(
+      "Example:\n"
+      "  pneumo-rig serve --port 5555 --seed 3 &\n"
+      "  pneumo-run gains.json --bench udp://127.0.0.1:5555 --log run.csv");
+  sub->callback([args] { RunServe(args.get()); });
+}
+
+}  // namespace pneumo::rig_cli

@@ -1,0 +1,186 @@
+// `pneumo-run`: the controller that drives a bench with a gains file, writes the run as
+// pneumo.log/1 and prints the loop's statistics and the tracking metrics.
+// Exit codes: 0 completed, 3 safety stop, 130 interrupted (Ctrl-C), 2 a user error (bad flag,
+// refused gains file, bench not answering).
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "pneumo/model/json_io.hpp"
+#include "pneumo/model/log_io.hpp"
+#include "pneumo/model/trajectory.hpp"
+#include "pneumo/rig/rig_params.hpp"
+#include "pneumo/rig/virtual_rig.hpp"
+#include "pneumo/runtime/in_process_bench.hpp"
+#include "pneumo/runtime/session.hpp"
+#include "pneumo/runtime/udp_bench.hpp"
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnSigint(int) { g_interrupted.store(true); }
+
+struct Args {
+  std::string gains_path;
+  std::string bench{"sim"};
+  std::string trajectory_path;
+  std::string log_path;
+  std::string rig_path;
+  std::uint64_t seed{1};
+  bool rt{false};
+  bool sim_real_time{false};
+  bool allow_unverified{false};
+};
+
+void AskForRealTime() {
+  sched_param param{};
+  param.sched_priority = 80;
+  if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+    std::printf("pneumo-run: --rt: SCHED_FIFO priority 80 refused (%s): the loop runs with normal "
+                "scheduling (needs CAP_SYS_NICE or an rtprio limit)\n", std::strerror(errno));
+  } else {
+    std::printf("pneumo-run: --rt: SCHED_FIFO priority 80\n");
+  }
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    std::printf("pneumo-run: --rt: memory not locked (%s): page faults may delay samples (needs "
+                "CAP_IPC_LOCK or a larger RLIMIT_MEMLOCK)\n", std::strerror(errno));
+  } else {
+    std::printf("pneumo-run: --rt: memory locked\n");
+  }
+}
+
+int Run(const Args& args) {
+  using namespace pneumo;
+  const model::Gains gains = model::ReadGains(args.gains_path);
+  const model::Trajectory trajectory =
+      args.trajectory_path.empty() ? model::PaperTrajectory(gains.model.geometry.stroke_m)
+                                   : model::ReadTrajectory(args.trajectory_path);
+
+  std::unique_ptr<rig::VirtualRig> plant;
+  std::unique_ptr<runtime::Bench> bench;
+  if (args.bench == "sim") {
+    const rig::RigParams params =
+        args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
+    plant = std::make_unique<rig::VirtualRig>(params, rig::VirtualRigOptions{.seed = args.seed});
+    bench = std::make_unique<runtime::InProcessBench>(
+        plant.get(),
+        runtime::InProcessBenchOptions{
+            .sample_time_s = params.sample_time_s,
+            .initial_position_m = trajectory.initial_position_m(),
+            .clock = args.sim_real_time ? runtime::Clock::kRealTime : runtime::Clock::kSimulated});
+  } else {
+    bench = std::make_unique<runtime::UdpBench>(runtime::ParseUdpUrl(args.bench));
+  }
+  if (args.rt) AskForRealTime();
+  std::signal(SIGINT, OnSigint);
+  std::signal(SIGTERM, OnSigint);
+
+  runtime::SessionOptions options;
+  options.gate.allow_unverified = args.allow_unverified;
+  const runtime::RunReport r = runtime::RunSession(bench.get(), gains, args.gains_path,
+                                                   trajectory, options, &g_interrupted);
+  for (const std::string& w : r.waived)
+    std::printf("pneumo-run: unverified gains (--allow-unverified): %s\n", w.c_str());
+
+  const runtime::LoopStats& s = r.stats;
+  const runtime::TrackingMetrics& m = r.metrics;
+  std::printf("pneumo-run: %s on %s: %zu samples (twisting alpha_m %g, alpha_M %g, lambda %g /s, "
+              "Ts %g s)\n",
+              r.StopMessage().c_str(), bench->description(), s.samples, gains.controller.alpha_m,
+              gains.controller.alpha_M, gains.controller.lambda_per_s,
+              gains.controller.sample_time_s);
+  std::printf("  loop: period jitter p50 %.1f us, p99 %.1f us, max %.1f us; compute per step p50 "
+              "%.1f us, p99 %.1f us, max %.1f us\n",
+              s.jitter_us.p50, s.jitter_us.p99, s.jitter_us.max, s.compute_us.p50,
+              s.compute_us.p99, s.compute_us.max);
+  std::printf("        late %zu, missed %zu, periods without a sample %zu; dropped datagrams %llu "
+              "(wrong size %llu, wrong magic %llu, non-finite %llu, old seq %llu), send failures "
+              "%llu\n",
+              s.late, s.missed, s.timeouts, static_cast<unsigned long long>(s.bench.dropped()),
+              static_cast<unsigned long long>(s.bench.wrong_size),
+              static_cast<unsigned long long>(s.bench.wrong_magic),
+              static_cast<unsigned long long>(s.bench.non_finite),
+              static_cast<unsigned long long>(s.bench.old_seq),
+              static_cast<unsigned long long>(s.bench.send_failed));
+  std::printf("  tracking (measured y): max |e| %.3f mm (during moves %.3f mm), RMS %.3f mm, "
+              "steady state %.1f um\n",
+              m.max_error_m * 1e3, m.max_error_moves_m * 1e3, m.rms_error_m * 1e3,
+              m.steady_state_error_m * 1e6);
+  if (!args.log_path.empty()) {
+    if (r.log.size() == 0) {
+      std::printf("  log: no sample to write\n");
+    } else {
+      model::WriteLog(args.log_path, r.log);
+      std::printf("  log: %s (%zu samples)\n", args.log_path.c_str(), r.log.size());
+    }
+  }
+  std::fflush(stdout);
+  switch (r.stop) {
+    case runtime::StopKind::kCompleted: return 0;
+    case runtime::StopKind::kInterrupted:
+      std::fprintf(stderr, "pneumo-run: %s\n", r.StopMessage().c_str());
+      return 130;
+    case runtime::StopKind::kTripped:
+      std::fprintf(stderr, "pneumo-run: %s\n", r.StopMessage().c_str());
+      return 3;
+  }
+  return 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"pneumo-run " PNEUMO_VERSION
+               ": drives a bench with a pneumo.gains/1 file. Runs the trajectory, writes the\n"
+               "run as pneumo.log/1 and prints the loop's statistics and the tracking metrics.\n"
+               "Exit codes: 0 completed, 3 safety stop, 130 Ctrl-C, 2 user error."};
+  Args args;
+  app.add_option("gains", args.gains_path, "Gains file (pneumo.gains/1)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--bench", args.bench,
+                 "udp://HOST:PORT (pneumo.bench/1, e.g. pneumo-rig serve) or sim (the virtual rig "
+                 "in this process)")
+      ->required();
+  app.add_option("--trajectory", args.trajectory_path,
+                 "Reference (pneumo.trajectory/1; default: the paper's)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--log", args.log_path, "Write the run here (pneumo.log/1 CSV)");
+  app.add_option("--rig", args.rig_path, "--bench sim: rig parameters (pneumo.rig/1)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--seed", args.seed, "--bench sim: sensor noise seed")->capture_default_str();
+  app.add_flag("--sim-real-time", args.sim_real_time,
+               "--bench sim: pace the virtual rig at the sample time (default: simulated time)");
+  app.add_flag("--rt", args.rt, "Ask for SCHED_FIFO and locked memory (says so when refused)");
+  app.add_flag("--allow-unverified", args.allow_unverified,
+               "Run gains without a holding certificate or a passed validation (hand-tuned); "
+               "written in the log as 'unverified: true'");
+  app.footer(
+      "Examples:\n"
+      "  pneumo-run data/gains.json --bench sim --log run.csv\n"
+      "  pneumo-rig serve --port 5555 &\n"
+      "  pneumo-run data/gains.json --bench udp://127.0.0.1:5555 --rt --log run.csv");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "pneumo-run: " << e.what() << " (see pneumo-run --help)\n";
+    return 2;
+  }
+  try {
+    return Run(args);
+  } catch (const std::exception& e) {
+    std::cerr << "pneumo-run: " << e.what() << "\n";
+    return 2;
+  }
+}

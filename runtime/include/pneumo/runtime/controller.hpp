@@ -1,0 +1,123 @@
+// The runtime controller: a fixed-period loop driven by the bench's clock.
+//
+//   per sample:  wait for the measurement (deadline: its expected arrival + late tolerance)
+//                -> law (model::TwistingLaw::Step, the one implementation of eq. 12-18)
+//                -> safety (Supervisor) -> send the command -> push the sample to the logger
+//
+// RunLoop() allocates nothing, throws nothing, does no I/O but the bench's datagrams and takes
+// no lock; everything that may (the trajectory, the buffers, the logger thread, the report)
+// happens in Prepare() and Finish(). The reference is evaluated at t = (seq - seq_0) Ts, the
+// bench's sample clock, so a lost sample does not shift it.
+//
+// If the first measured position is more than approach_tolerance_m from the trajectory's start,
+// a quintic move there (peak approach_velocity_m_s) and a hold of approach_hold_s are put in
+// front of it: a bench's carriage starts where it was left.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pneumo/model/gains.hpp"
+#include "pneumo/model/law.hpp"
+#include "pneumo/model/log_io.hpp"
+#include "pneumo/model/trajectory.hpp"
+#include "pneumo/runtime/bench.hpp"
+#include "pneumo/runtime/sample_log.hpp"
+#include "pneumo/runtime/supervisor.hpp"
+#include "pneumo/runtime/tracking_metrics.hpp"
+
+namespace pneumo::runtime {
+
+struct ControllerOptions {
+  SafetyLimits limits;               // usually DefaultSafetyLimits(gains.model)
+  double approach_velocity_m_s{0.2};
+  double approach_tolerance_m{0.002};
+  double approach_hold_s{0.5};
+  std::size_t log_ring_capacity{4096};  // samples between two drains of the logger thread
+  bool unverified{false};            // written in the log metadata as "unverified: true"
+  std::string gains_name;            // written in the log metadata when not empty
+};
+
+enum class StopKind { kCompleted, kTripped, kInterrupted };
+
+struct Percentiles {
+  double p50{}, p99{}, max{};
+};
+
+struct LoopStats {
+  std::size_t samples{};       // answered
+  std::size_t missed{};        // seq numbers never received (lost, or overtaken)
+  std::size_t late{};          // received after expected arrival + tolerance
+  std::size_t timeouts{};      // periods that passed without a sample
+  Percentiles jitter_us;       // |arrival interval - Ts| between consecutive samples
+  Percentiles compute_us;      // sample received -> command sent
+  BenchCounters bench;
+};
+
+struct RunReport {
+  StopKind stop{StopKind::kCompleted};
+  Trip trip;
+  double stop_time_s{};        // trajectory time of the last sample
+  LoopStats stats;
+  TrackingMetrics metrics;
+  model::RigLog log;           // pneumo.log/1 with metadata and y_ref, up to the last sample
+  std::vector<std::string> waived;  // what --allow-unverified let through (from the gate)
+  // "completed", "interrupted at t = 1.204 s" or "safety stop at t = 2.100 s: pressure below
+  // the limit (61234 Pa)".
+  std::string StopMessage() const;
+};
+
+class Controller {
+ public:
+  // `bench` must outlive the controller. Throws std::invalid_argument for unusable gains.
+  Controller(Bench* bench, const model::Gains& gains, const model::Trajectory& trajectory,
+             const ControllerOptions& options);
+  ~Controller();
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+
+  // Before the loop, with the bench's first (unanswered) sample: builds the trajectory to run
+  // (with the approach), reserves every buffer and starts the logger thread.
+  void Prepare(const BenchSample& first);
+  // The loop, until the trajectory ends, a trip, or *interrupt becomes true (may be null).
+  [[nodiscard]] StopKind RunLoop(const std::atomic<bool>* interrupt) noexcept;
+  // After the loop: joins the logger and builds the report.
+  RunReport Finish();
+
+  const model::Trajectory& trajectory() const { return run_trajectory_; }
+
+ private:
+  struct Sample;
+  [[nodiscard]] bool Process(const BenchSample& sample, Trip* trip) noexcept;
+  void SendStop() noexcept;
+
+  Bench* bench_;
+  model::Gains gains_;
+  model::Trajectory trajectory_;
+  model::Trajectory run_trajectory_;
+  ControllerOptions options_;
+  model::TwistingLaw law_;
+  Supervisor supervisor_;
+  std::unique_ptr<SampleLog> log_;
+
+  // Loop state (plain numbers: the loop only reads and writes these).
+  BenchSample first_;
+  std::int64_t period_ns_{};
+  std::int64_t tolerance_ns_{};
+  std::int64_t offset_ns_{};        // min over samples of arrival - (seq - seq_0) Ts
+  std::uint32_t seq0_{}, last_seq_{};
+  std::int64_t last_arrival_ns_{};
+  std::size_t last_index_{};        // seq - seq_0 of the last sample of the trajectory
+  std::size_t timeouts_since_sample_{};
+  StopKind stop_{StopKind::kCompleted};
+  Trip trip_;
+  double stop_time_s_{};
+  LoopStats stats_;
+  std::vector<std::int64_t> jitter_ns_, compute_ns_;  // reserved in Prepare
+  bool logger_overrun_{};
+};
+
+}  // namespace pneumo::runtime

@@ -1,0 +1,113 @@
+// The safety supervisor: checks every sample (and every missing one) against plain limits and
+// says when to stop. On a trip the loop sends u = 0 with the stop flag, stops, and reports the
+// reason (in the log metadata and on exit).
+//
+// What trips (the sample at which it is declared):
+//   - a bench status bit: end stop touched (0), sensor fault (1), the bench's watchdog (2);
+//   - a non-finite sensor value (in-process), or a datagram dropped for one (UDP);
+//   - a pressure outside [exhaust - margin, supply + margin], |y| beyond the soft limit (inside
+//     the end stops), |v| beyond the velocity limit;
+//   - frozen sensors: p_P and p_N both bit-for-bit identical over `frozen_acquisition_samples`
+//     consecutive samples (a frozen acquisition: trips at the 2nd repeated sample); one pressure
+//     identical over `frozen_pressure_samples`; y identical over `frozen_position_samples` while
+//     the law commands |u| >= frozen_motion_u_V (a stuck carriage at small u is normal). With
+//     the virtual rig's 1 kPa noise and 15 Pa ADC step two readings repeat with probability
+//     ~0.4 %, so one channel repeating 3 times in a row happens every ~50000 samples: hence 6
+//     for a single channel, 3 when both repeat together;
+//   - `max_consecutive_missing` samples in a row missing (the bench's own watchdog nulls the
+//     valves after the same count), or more than `max_missing_in_window` of the last
+//     `loss_window_samples` samples missing (a link that is losing too much);
+//   - `max_consecutive_late` (25, i.e. 100 ms at 4 ms) samples in a row arriving later than
+//     late_tolerance after their expected time: the bench or the host no longer keeps real time.
+// What rides through: one or two missing samples in a row, late samples (fewer than 25 in a row) — the bench keeps the
+// last command for that period, the law resumes with the next sample (its ds then spans the gap);
+// a saturated command (the law clips to u_max); B0 <= 0 outside the model's domain (the law puts
+// the valves to null for that sample).
+#pragma once
+
+#include <cstdint>
+
+#include "pneumo/model/measurement.hpp"
+#include "pneumo/model/params.hpp"
+
+namespace pneumo::runtime {
+
+struct SafetyLimits {
+  double position_limit_m{0.23};       // |y| <= this
+  double min_pressure_Pa{0.7e5};
+  double max_pressure_Pa{7.3e5};
+  double velocity_limit_m_s{1.5};
+  int frozen_acquisition_samples{3};
+  int frozen_pressure_samples{6};
+  int frozen_position_samples{25};
+  double frozen_motion_u_V{2.0};
+  int max_consecutive_missing{3};
+  int loss_window_samples{50};         // at most 64
+  int max_missing_in_window{5};
+  int max_consecutive_late{25};
+  double late_tolerance_fraction{0.5};  // of the sample time
+  std::uint32_t trip_status_bits{model::kStatusEndStop | model::kStatusSensorFault |
+                                 model::kStatusWatchdog};
+};
+
+// Defaults from the model: soft position limit 20 mm (or 5 % of the stroke, whichever is more)
+// inside the end stops, pressures within 0.3 bar of [exhaust, supply], velocity 1.5 m/s.
+SafetyLimits DefaultSafetyLimits(const model::Model& model);
+
+enum class TripReason : std::uint8_t {
+  kNone,
+  kEndStop,
+  kBenchSensorFault,
+  kBenchWatchdog,
+  kNonFiniteSensor,
+  kPressureLow,
+  kPressureHigh,
+  kPositionLimit,
+  kVelocityLimit,
+  kFrozenSensors,
+  kFrozenPressure,
+  kFrozenPosition,
+  kMissingSamples,
+  kLinkLoss,
+  kLateSamples,
+  kBenchClosed,
+  kLoggerOverrun,
+};
+// A sentence naming the limit, e.g. "pressure below the limit". Static storage.
+const char* Describe(TripReason reason) noexcept;
+
+struct Trip {
+  TripReason reason{TripReason::kNone};
+  double value{};  // the offending value (Pa, m, m/s, count), 0 when none
+  explicit operator bool() const { return reason != TripReason::kNone; }
+};
+
+// Stateful (consecutive counts, the loss window), allocation-free, noexcept.
+class Supervisor {
+ public:
+  explicit Supervisor(const SafetyLimits& limits);
+
+  void Reset();
+  // A sample arrived; `gap` = seq - previous seq (1 normally, larger after lost samples, 1 for
+  // the first), `late` when it came after its expected time + tolerance, `u_V` the command the
+  // law just computed for it.
+  [[nodiscard]] Trip Check(const model::Measurement& m, std::uint32_t gap, bool late,
+                           double u_V) noexcept;
+  // No sample before the deadline: one more missing in a row.
+  [[nodiscard]] Trip Missing() noexcept;
+
+  const SafetyLimits& limits() const { return limits_; }
+
+ private:
+  Trip CheckLoss() noexcept;
+
+  SafetyLimits limits_;
+  bool has_previous_{};
+  model::Measurement previous_;
+  int same_p_P_{}, same_p_N_{}, same_y_{};
+  int consecutive_missing_{};
+  int consecutive_late_{};
+  std::uint64_t history_{};  // bit i: the sample i periods ago was missing
+};
+
+}  // namespace pneumo::runtime

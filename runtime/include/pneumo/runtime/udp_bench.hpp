@@ -1,0 +1,56 @@
+// `pneumo.bench/1` over UDP (formats.md) to `pneumo-rig serve` or a real rig's I/O computer.
+//
+// One non-blocking socket, connected to the bench, waited on with ppoll (nanosecond deadline).
+// Start() sends an empty command (seq 0, u = 0) every 50 ms until the bench answers (the bench
+// learns the controller's address from it), answers the first measurement with u = 0, and
+// estimates the bench's sample time from the first two measurements' t_s.
+// Wait() reads every queued datagram, drops and counts the bad ones (wrong size, magic,
+// non-finite value, old seq) and returns the newest valid one.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "pneumo/runtime/bench.hpp"
+
+namespace pneumo::runtime {
+
+struct UdpBenchOptions {
+  std::string host{"127.0.0.1"};  // numeric IPv4
+  std::uint16_t port{0};
+  double connect_timeout_s{3.0};
+};
+
+// Parses "udp://HOST:PORT"; throws std::invalid_argument naming the text otherwise.
+UdpBenchOptions ParseUdpUrl(const std::string& url);
+
+class UdpBench final : public Bench {
+ public:
+  // Opens the socket; throws std::runtime_error with the system's reason when it cannot.
+  explicit UdpBench(const UdpBenchOptions& options);
+  ~UdpBench() override;
+  UdpBench(const UdpBench&) = delete;
+  UdpBench& operator=(const UdpBench&) = delete;
+
+  BenchSample Start() override;
+  double sample_time_s() const override { return sample_time_s_; }
+  [[nodiscard]] WaitStatus Wait(std::int64_t deadline_ns, BenchSample* out) noexcept override;
+  [[nodiscard]] bool Send(const model::BenchCommand& command) noexcept override;
+  std::int64_t now_ns() const noexcept override;
+  BenchCounters counters() const noexcept override { return counters_; }
+  const char* description() const noexcept override { return description_.c_str(); }
+
+ private:
+  // Reads what is queued; true when *out got a new sample. Sets *bad_sensor on a non-finite one.
+  bool Drain(BenchSample* out, bool* bad_sensor) noexcept;
+
+  UdpBenchOptions options_;
+  std::string description_;
+  int fd_{-1};
+  double sample_time_s_{};
+  bool has_last_seq_{};
+  std::uint32_t last_seq_{};
+  BenchCounters counters_;
+};
+
+}  // namespace pneumo::runtime

@@ -1,0 +1,266 @@
+#include "pneumo/runtime/controller.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace pneumo::runtime {
+namespace {
+
+std::int64_t SteadyNs() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// What ReadLog accepts: finite numbers and positive pressures. Anything else is a sample the
+// supervisor trips on, and it is left out so that the log stays readable up to it.
+bool Loggable(const model::Measurement& m) {
+  return std::isfinite(m.p_P_Pa) && std::isfinite(m.p_N_Pa) && std::isfinite(m.y_m) &&
+         std::isfinite(m.v_m_s) && m.p_P_Pa > 0.0 && m.p_N_Pa > 0.0;
+}
+
+Percentiles PercentilesUs(std::vector<std::int64_t> v) {
+  Percentiles p;
+  if (v.empty()) return p;
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) {
+    const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
+    return static_cast<double>(v[std::min(i, v.size() - 1)]) * 1e-3;
+  };
+  p.p50 = at(0.50);
+  p.p99 = at(0.99);
+  p.max = static_cast<double>(v.back()) * 1e-3;
+  return p;
+}
+
+model::Trajectory WithApproach(const model::Trajectory& trajectory, double y_m,
+                               const ControllerOptions& options) {
+  const double distance_m = std::abs(trajectory.initial_position_m() - y_m);
+  if (distance_m <= options.approach_tolerance_m) return trajectory;
+  // A quintic move peaks at 15 D / (8 T).
+  const double duration_s = std::max(0.5, 15.0 * distance_m / (8.0 * options.approach_velocity_m_s));
+  std::vector<model::Segment> segments = {
+      {model::Segment::Kind::kMove, duration_s, trajectory.initial_position_m()},
+      {model::Segment::Kind::kHold, options.approach_hold_s, 0.0}};
+  segments.insert(segments.end(), trajectory.segments().begin(), trajectory.segments().end());
+  return model::Trajectory(y_m, std::move(segments));
+}
+
+std::string ValueWithUnit(const Trip& trip) {
+  char buffer[64];
+  switch (trip.reason) {
+    case TripReason::kPressureLow:
+    case TripReason::kPressureHigh:
+    case TripReason::kFrozenPressure:
+    case TripReason::kFrozenSensors:
+      std::snprintf(buffer, sizeof buffer, " (%.0f Pa)", trip.value);
+      return buffer;
+    case TripReason::kPositionLimit:
+    case TripReason::kFrozenPosition:
+    case TripReason::kEndStop:
+      std::snprintf(buffer, sizeof buffer, " (y = %.4f m)", trip.value);
+      return buffer;
+    case TripReason::kVelocityLimit:
+      std::snprintf(buffer, sizeof buffer, " (v = %.3f m/s)", trip.value);
+      return buffer;
+    case TripReason::kMissingSamples:
+    case TripReason::kLateSamples:
+      std::snprintf(buffer, sizeof buffer, " (%.0f in a row)", trip.value);
+      return buffer;
+    case TripReason::kLinkLoss:
+      std::snprintf(buffer, sizeof buffer, " (%.0f missing)", trip.value);
+      return buffer;
+    default: return "";
+  }
+}
+
+}  // namespace
+
+std::string RunReport::StopMessage() const {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "t = %.3f s", stop_time_s);
+  switch (stop) {
+    case StopKind::kCompleted: return std::string("completed at ") + buffer;
+    case StopKind::kInterrupted: return std::string("interrupted at ") + buffer;
+    case StopKind::kTripped:
+      return std::string("safety stop at ") + buffer + ": " + Describe(trip.reason) +
+             ValueWithUnit(trip);
+  }
+  return "?";
+}
+
+Controller::Controller(Bench* bench, const model::Gains& gains,
+                       const model::Trajectory& trajectory, const ControllerOptions& options)
+    : bench_(bench),
+      gains_(gains),
+      trajectory_(trajectory),
+      run_trajectory_(trajectory),
+      options_(options),
+      law_(gains),
+      supervisor_(options.limits) {}
+
+Controller::~Controller() = default;
+
+void Controller::Prepare(const BenchSample& first) {
+  const double Ts = gains_.controller.sample_time_s;
+  run_trajectory_ = WithApproach(trajectory_, first.measurement.y_m, options_);
+  const std::size_t n =
+      static_cast<std::size_t>(std::floor(run_trajectory_.duration_s() / Ts + 1e-9)) + 1;
+  last_index_ = n - 1;
+  period_ns_ = std::llround(Ts * 1e9);
+  tolerance_ns_ = std::llround(options_.limits.late_tolerance_fraction * Ts * 1e9);
+  log_ = std::make_unique<SampleLog>(options_.log_ring_capacity, n + 8);
+  jitter_ns_.clear();
+  compute_ns_.clear();
+  jitter_ns_.reserve(n + 8);
+  compute_ns_.reserve(n + 8);
+  law_.Reset();
+  supervisor_.Reset();
+  first_ = first;
+  seq0_ = first.seq;
+  last_seq_ = first.seq - 1;  // the first sample has gap 1
+  offset_ns_ = first.arrival_ns;
+  last_arrival_ns_ = first.arrival_ns;
+  timeouts_since_sample_ = 0;
+  stats_ = {};
+  stop_ = StopKind::kCompleted;
+  trip_ = {};
+  (void)run_trajectory_.At(0.0);  // touch the code and data once before the loop
+  log_->StartDrain();
+}
+
+void Controller::SendStop() noexcept {
+  (void)bench_->Send({.seq = last_seq_, .u_V = 0.0, .flags = model::kCommandStop});
+}
+
+bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
+  const std::int64_t received_ns = SteadyNs();
+  const std::uint32_t gap = sample.seq - last_seq_;
+  stats_.missed += gap - 1;
+  const std::uint32_t index = sample.seq - seq0_;
+  const double t_s = static_cast<double>(index) * gains_.controller.sample_time_s;
+
+  // Expected arrival: the earliest arrival seen, relative to the sample clock.
+  const std::int64_t relative_ns = sample.arrival_ns - static_cast<std::int64_t>(index) * period_ns_;
+  offset_ns_ = std::min(offset_ns_, relative_ns);
+  const bool late = relative_ns - offset_ns_ > tolerance_ns_;
+  if (late) ++stats_.late;
+  if (gap == 1 && stats_.samples > 0 && jitter_ns_.size() < jitter_ns_.capacity()) {
+    jitter_ns_.push_back(std::abs(sample.arrival_ns - last_arrival_ns_ - period_ns_));
+  }
+  last_arrival_ns_ = sample.arrival_ns;
+  last_seq_ = sample.seq;
+  timeouts_since_sample_ = 0;
+
+  const model::Measurement& m = sample.measurement;
+  const model::ReferencePoint ref = run_trajectory_.At(t_s);
+  const model::LawOutput out = law_.Step(m, ref);
+  *trip = supervisor_.Check(m, gap, late, out.u_V);
+  const bool end = index >= last_index_;
+  const bool stop = *trip || end;
+  const model::BenchCommand command{.seq = sample.seq,
+                                    .u_V = stop ? 0.0 : out.u_V,
+                                    .flags = stop ? model::kCommandStop : 0u};
+  (void)bench_->Send(command);
+  if (compute_ns_.size() < compute_ns_.capacity()) compute_ns_.push_back(SteadyNs() - received_ns);
+  ++stats_.samples;
+  stop_time_s_ = t_s;
+
+  if (Loggable(m)) {
+    const LogRecord record{t_s, command.u_V, m.p_P_Pa, m.p_N_Pa, m.y_m, m.v_m_s, ref.y_m};
+    if (!log_->Push(record) && !stop) {
+      *trip = {TripReason::kLoggerOverrun, 0.0};
+      SendStop();
+    }
+  }
+  if (*trip) {
+    trip_ = *trip;
+    stop_ = StopKind::kTripped;
+    return true;
+  }
+  if (end) {
+    stop_ = StopKind::kCompleted;
+    return true;
+  }
+  return false;
+}
+
+StopKind Controller::RunLoop(const std::atomic<bool>* interrupt) noexcept {
+  BenchSample sample = first_;
+  bool have_sample = true;
+  for (;;) {
+    if (have_sample) {
+      Trip trip;
+      if (Process(sample, &trip)) break;
+      have_sample = false;
+    }
+    if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed)) {
+      stop_ = StopKind::kInterrupted;
+      SendStop();
+      break;
+    }
+    const std::uint32_t next = last_seq_ + 1 + static_cast<std::uint32_t>(timeouts_since_sample_);
+    const std::int64_t expected_ns =
+        offset_ns_ + static_cast<std::int64_t>(next - seq0_) * period_ns_;
+    const WaitStatus status = bench_->Wait(expected_ns + tolerance_ns_, &sample);
+    Trip trip;
+    switch (status) {
+      case WaitStatus::kSample: have_sample = true; continue;
+      case WaitStatus::kTimeout:
+        ++stats_.timeouts;
+        ++timeouts_since_sample_;
+        trip = supervisor_.Missing();
+        break;
+      case WaitStatus::kBadSensor: trip = {TripReason::kNonFiniteSensor, 0.0}; break;
+      case WaitStatus::kClosed: trip = {TripReason::kBenchClosed, 0.0}; break;
+    }
+    if (trip) {
+      trip_ = trip;
+      stop_ = StopKind::kTripped;
+      stop_time_s_ = static_cast<double>(static_cast<std::uint32_t>(next - seq0_)) *
+                     gains_.controller.sample_time_s;
+      SendStop();
+      break;
+    }
+  }
+  stats_.bench = bench_->counters();
+  return stop_;
+}
+
+RunReport Controller::Finish() {
+  RunReport report;
+  report.stop = stop_;
+  report.trip = trip_;
+  report.stop_time_s = stop_time_s_;
+  report.stats = stats_;
+  report.stats.jitter_us = PercentilesUs(jitter_ns_);
+  report.stats.compute_us = PercentilesUs(compute_ns_);
+  report.log = log_ ? log_->Finish() : model::RigLog{};
+  model::RigLog& log = report.log;
+  const model::Model& m = gains_.model;
+  log.rig = std::string("pneumo-run on ") + bench_->description();
+  log.mass_kg = m.mechanics.mass_kg;
+  log.supply_pressure_Pa = m.supply_pressure_Pa;
+  log.exhaust_pressure_Pa = m.exhaust_pressure_Pa;
+  log.temperature_K = m.gas.temperature_K;
+  log.sample_time_s = gains_.controller.sample_time_s;
+  const model::ControllerSettings& c = gains_.controller;
+  char controller[160];
+  std::snprintf(controller, sizeof controller,
+                "twisting alpha_m=%g alpha_M=%g lambda_per_s=%g u_max_V=%g", c.alpha_m,
+                c.alpha_M, c.lambda_per_s, c.u_max_V);
+  log.metadata.emplace_back("controller", controller);
+  if (!options_.gains_name.empty()) log.metadata.emplace_back("gains", options_.gains_name);
+  if (options_.unverified) log.metadata.emplace_back("unverified", "true");
+  log.metadata.emplace_back("stop", report.StopMessage());
+  log.metadata.emplace_back("samples_missed", std::to_string(stats_.missed));
+  log.metadata.emplace_back("samples_late", std::to_string(stats_.late));
+  log.metadata.emplace_back("datagrams_dropped", std::to_string(stats_.bench.dropped()));
+  report.metrics = ComputeTrackingMetrics(run_trajectory_, log.t_s, log.y_m, log.y_ref_m);
+  return report;
+}
+
+}  // namespace pneumo::runtime

@@ -1,0 +1,124 @@
+#include "pneumo/runtime/supervisor.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace pneumo::runtime {
+
+SafetyLimits DefaultSafetyLimits(const model::Model& model) {
+  SafetyLimits limits;
+  const double half_stroke_m = 0.5 * model.geometry.stroke_m;
+  limits.position_limit_m = half_stroke_m - std::max(0.02, 0.05 * model.geometry.stroke_m);
+  constexpr double kPressureMargin_Pa = 0.3e5;
+  limits.min_pressure_Pa = model.exhaust_pressure_Pa - kPressureMargin_Pa;
+  limits.max_pressure_Pa = model.supply_pressure_Pa + kPressureMargin_Pa;
+  return limits;
+}
+
+const char* Describe(TripReason reason) noexcept {
+  switch (reason) {
+    case TripReason::kNone: return "no trip";
+    case TripReason::kEndStop: return "the bench reports an end stop touched (status bit 0)";
+    case TripReason::kBenchSensorFault: return "the bench reports a sensor fault (status bit 1)";
+    case TripReason::kBenchWatchdog:
+      return "the bench's watchdog tripped: commands did not reach it (status bit 2)";
+    case TripReason::kNonFiniteSensor: return "a non-finite sensor value";
+    case TripReason::kPressureLow: return "a chamber pressure below the limit";
+    case TripReason::kPressureHigh: return "a chamber pressure above the limit";
+    case TripReason::kPositionLimit: return "the position beyond the soft limit";
+    case TripReason::kVelocityLimit: return "the velocity beyond the limit";
+    case TripReason::kFrozenSensors:
+      return "frozen sensors (both pressures repeat bit for bit)";
+    case TripReason::kFrozenPressure: return "a frozen pressure sensor (identical samples)";
+    case TripReason::kFrozenPosition:
+      return "a frozen position sensor (identical samples while commanding motion)";
+    case TripReason::kMissingSamples: return "measurements missing several samples in a row";
+    case TripReason::kLinkLoss: return "too many measurements lost in the recent window";
+    case TripReason::kLateSamples: return "measurements late several samples in a row";
+    case TripReason::kBenchClosed: return "the bench closed the link";
+    case TripReason::kLoggerOverrun: return "the logger fell behind (a sample would be lost)";
+  }
+  return "?";
+}
+
+Supervisor::Supervisor(const SafetyLimits& limits) : limits_(limits) {
+  limits_.loss_window_samples = std::clamp(limits_.loss_window_samples, 1, 64);
+}
+
+void Supervisor::Reset() {
+  has_previous_ = false;
+  previous_ = {};
+  same_p_P_ = same_p_N_ = same_y_ = 0;
+  consecutive_missing_ = consecutive_late_ = 0;
+  history_ = 0;
+}
+
+Trip Supervisor::CheckLoss() noexcept {
+  const int window = limits_.loss_window_samples;
+  const std::uint64_t mask = window >= 64 ? ~0ull : (1ull << window) - 1;
+  const int missing = std::popcount(history_ & mask);
+  if (missing > limits_.max_missing_in_window)
+    return {TripReason::kLinkLoss, static_cast<double>(missing)};
+  return {};
+}
+
+Trip Supervisor::Missing() noexcept {
+  // The window is updated from the seq gap when the next sample comes; a run of timeouts is
+  // judged here so that a bench that went silent trips after max_consecutive_missing periods.
+  ++consecutive_missing_;
+  if (consecutive_missing_ >= limits_.max_consecutive_missing)
+    return {TripReason::kMissingSamples, static_cast<double>(consecutive_missing_)};
+  return {};
+}
+
+Trip Supervisor::Check(const model::Measurement& m, std::uint32_t gap, bool late,
+                       double u_V) noexcept {
+  // The loss window: gap - 1 samples lost, then this one received.
+  for (std::uint32_t i = 1; i < gap && i <= 64; ++i) history_ = (history_ << 1) | 1u;
+  history_ <<= 1;
+  const bool gap_after_previous = gap > 1;
+  consecutive_missing_ = 0;
+  consecutive_late_ = late ? consecutive_late_ + 1 : 0;
+
+  if (const std::uint32_t bits = m.status & limits_.trip_status_bits) {
+    if (bits & model::kStatusEndStop) return {TripReason::kEndStop, m.y_m};
+    if (bits & model::kStatusSensorFault) return {TripReason::kBenchSensorFault, 0.0};
+    return {TripReason::kBenchWatchdog, 0.0};
+  }
+  if (!(std::isfinite(m.p_P_Pa) && std::isfinite(m.p_N_Pa) && std::isfinite(m.y_m) &&
+        std::isfinite(m.v_m_s) && std::isfinite(m.t_s))) {
+    return {TripReason::kNonFiniteSensor, 0.0};
+  }
+  const double p_low = std::min(m.p_P_Pa, m.p_N_Pa), p_high = std::max(m.p_P_Pa, m.p_N_Pa);
+  if (p_low < limits_.min_pressure_Pa) return {TripReason::kPressureLow, p_low};
+  if (p_high > limits_.max_pressure_Pa) return {TripReason::kPressureHigh, p_high};
+  if (std::abs(m.y_m) > limits_.position_limit_m) return {TripReason::kPositionLimit, m.y_m};
+  if (std::abs(m.v_m_s) > limits_.velocity_limit_m_s) return {TripReason::kVelocityLimit, m.v_m_s};
+
+  // Frozen sensors: bit-for-bit repeats of consecutive samples (a gap restarts the count).
+  if (has_previous_ && !gap_after_previous) {
+    same_p_P_ = m.p_P_Pa == previous_.p_P_Pa ? same_p_P_ + 1 : 1;
+    same_p_N_ = m.p_N_Pa == previous_.p_N_Pa ? same_p_N_ + 1 : 1;
+    const bool moving = std::abs(u_V) >= limits_.frozen_motion_u_V;
+    same_y_ = (m.y_m == previous_.y_m && moving) ? same_y_ + 1 : 1;
+  } else {
+    same_p_P_ = same_p_N_ = same_y_ = 1;
+  }
+  previous_ = m;
+  has_previous_ = true;
+  if (std::min(same_p_P_, same_p_N_) >= limits_.frozen_acquisition_samples)
+    return {TripReason::kFrozenSensors, m.p_P_Pa};
+  if (same_p_P_ >= limits_.frozen_pressure_samples)
+    return {TripReason::kFrozenPressure, m.p_P_Pa};
+  if (same_p_N_ >= limits_.frozen_pressure_samples)
+    return {TripReason::kFrozenPressure, m.p_N_Pa};
+  if (same_y_ >= limits_.frozen_position_samples) return {TripReason::kFrozenPosition, m.y_m};
+
+  if (const Trip loss = CheckLoss()) return loss;
+  if (consecutive_late_ >= limits_.max_consecutive_late)
+    return {TripReason::kLateSamples, static_cast<double>(consecutive_late_)};
+  return {};
+}
+
+}  // namespace pneumo::runtime

@@ -1,0 +1,192 @@
+#include "pneumo/runtime/udp_bench.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace pneumo::runtime {
+namespace {
+
+std::int64_t MonotonicNs() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+std::runtime_error SystemError(const std::string& what) {
+  return std::runtime_error(what + ": " + std::strerror(errno));
+}
+
+}  // namespace
+
+UdpBenchOptions ParseUdpUrl(const std::string& url) {
+  const std::string prefix = "udp://";
+  const auto fail = [&] {
+    return std::invalid_argument("--bench '" + url + "': expected udp://HOST:PORT, such as " +
+                                 "udp://127.0.0.1:5555");
+  };
+  if (url.rfind(prefix, 0) != 0) throw fail();
+  const std::string rest = url.substr(prefix.size());
+  const auto colon = rest.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == rest.size()) throw fail();
+  UdpBenchOptions options;
+  options.host = rest.substr(0, colon);
+  const std::string port = rest.substr(colon + 1);
+  if (port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5) throw fail();
+  const unsigned long value = std::stoul(port);
+  if (value == 0 || value > 65535) throw fail();
+  options.port = static_cast<std::uint16_t>(value);
+  in_addr addr{};
+  if (inet_pton(AF_INET, options.host.c_str(), &addr) != 1) throw fail();
+  return options;
+}
+
+UdpBench::UdpBench(const UdpBenchOptions& options)
+    : options_(options),
+      description_("udp://" + options.host + ":" + std::to_string(options.port)) {
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(options.port);
+  if (inet_pton(AF_INET, options.host.c_str(), &addr.sin_addr) != 1)
+    throw std::invalid_argument(description_ + ": not a numeric IPv4 address");
+  fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd_ < 0) throw SystemError(description_ + ": socket");
+  if (connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    const auto error = SystemError(description_ + ": connect");
+    close(fd_);
+    throw error;
+  }
+}
+
+UdpBench::~UdpBench() {
+  if (fd_ >= 0) close(fd_);
+}
+
+std::int64_t UdpBench::now_ns() const noexcept { return MonotonicNs(); }
+
+bool UdpBench::Drain(BenchSample* out, bool* bad_sensor) noexcept {
+  bool got = false;
+  for (;;) {
+    // One byte more than a measurement, so that a longer datagram shows as the wrong size.
+    std::uint8_t buffer[model::kMeasurementDatagramBytes + 1];
+    const ssize_t n = recv(fd_, buffer, sizeof buffer, MSG_TRUNC);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      // EAGAIN: nothing more queued. ECONNREFUSED: an ICMP "port unreachable" from an earlier
+      // send (the bench is not there yet, or gone): the deadlines deal with it.
+      return got;
+    }
+    const auto now = MonotonicNs();
+    const std::size_t size = static_cast<std::size_t>(n);
+    if (size != model::kMeasurementDatagramBytes) {
+      ++counters_.wrong_size;
+      continue;
+    }
+    model::BenchMeasurement m;
+    const model::DecodeStatus status = model::DecodeMeasurement(
+        std::span<const std::uint8_t>(buffer, model::kMeasurementDatagramBytes), &m);
+    switch (status) {
+      case model::DecodeStatus::kOk: break;
+      case model::DecodeStatus::kWrongSize: ++counters_.wrong_size; continue;
+      case model::DecodeStatus::kWrongMagic: ++counters_.wrong_magic; continue;
+      case model::DecodeStatus::kNonFinite:
+        ++counters_.non_finite;
+        *bad_sensor = true;
+        continue;
+    }
+    if (has_last_seq_ && !model::SeqNewer(m.seq, last_seq_)) {
+      ++counters_.old_seq;
+      continue;
+    }
+    if (got) ++counters_.old_seq;  // overtaken by a newer one in the same queue
+    has_last_seq_ = true;
+    last_seq_ = m.seq;
+    out->seq = m.seq;
+    out->measurement = m.measurement;
+    out->arrival_ns = now;
+    got = true;
+  }
+}
+
+WaitStatus UdpBench::Wait(std::int64_t deadline_ns, BenchSample* out) noexcept {
+  for (;;) {
+    bool bad_sensor = false;
+    const std::uint64_t received_before = counters_.received;
+    if (Drain(out, &bad_sensor)) {
+      counters_.received = received_before + 1;
+      return WaitStatus::kSample;
+    }
+    if (bad_sensor) return WaitStatus::kBadSensor;
+    const std::int64_t left_ns = deadline_ns - MonotonicNs();
+    if (left_ns <= 0) return WaitStatus::kTimeout;
+    pollfd p{fd_, POLLIN, 0};
+    const timespec timeout{static_cast<time_t>(left_ns / 1'000'000'000),
+                           static_cast<long>(left_ns % 1'000'000'000)};
+    const int r = ppoll(&p, 1, &timeout, nullptr);
+    if (r < 0 && errno != EINTR) return WaitStatus::kClosed;
+  }
+}
+
+bool UdpBench::Send(const model::BenchCommand& command) noexcept {
+  model::CommandDatagram datagram;
+  model::EncodeCommand(command, &datagram);
+  for (;;) {
+    const ssize_t n = send(fd_, datagram.data(), datagram.size(), 0);
+    if (n == static_cast<ssize_t>(datagram.size())) return true;
+    if (n < 0 && errno == EINTR) continue;
+    ++counters_.send_failed;  // EAGAIN (never waited for), ECONNREFUSED (bench not there)
+    return false;
+  }
+}
+
+BenchSample UdpBench::Start() {
+  const std::int64_t start = MonotonicNs();
+  const std::int64_t give_up = start + std::llround(options_.connect_timeout_s * 1e9);
+  std::int64_t next_hello = start;
+  BenchSample first{}, second{};
+  bool have_first = false;
+  for (;;) {
+    const std::int64_t now = MonotonicNs();
+    if (now >= give_up) {
+      throw std::runtime_error(description_ + ": no measurement from the bench within " +
+                               std::to_string(options_.connect_timeout_s) +
+                               " s (is pneumo-rig serve running on that port?)");
+    }
+    if (!have_first && now >= next_hello) {
+      (void)Send({.seq = 0, .u_V = 0.0, .flags = 0});  // hello: the bench learns our address
+      next_hello = now + 50'000'000;
+    }
+    BenchSample s;
+    const WaitStatus w = Wait(std::min(give_up, have_first ? give_up : next_hello), &s);
+    if (w == WaitStatus::kBadSensor)
+      throw std::runtime_error(description_ + ": the bench sends non-finite measurements");
+    if (w != WaitStatus::kSample) continue;
+    if (!have_first) {
+      first = s;
+      have_first = true;
+      (void)Send({.seq = s.seq, .u_V = 0.0, .flags = 0});
+      continue;
+    }
+    second = s;
+    break;
+  }
+  const double seq_step = static_cast<double>(static_cast<std::uint32_t>(second.seq - first.seq));
+  sample_time_s_ = (second.measurement.t_s - first.measurement.t_s) / seq_step;
+  if (!(sample_time_s_ > 0.0) || !std::isfinite(sample_time_s_)) {
+    throw std::runtime_error(description_ + ": the bench's clock t_s does not increase");
+  }
+  // Rounded to the microsecond: the bench's t_s is k Ts in floating point.
+  sample_time_s_ = std::round(sample_time_s_ * 1e6) / 1e6;
+  return second;
+}
+
+}  // namespace pneumo::runtime

@@ -1,0 +1,225 @@
+// End to end on loopback: `pneumo-rig serve` (the virtual rig, real time, clock master) and
+// `pneumo-run`, as a user runs them, with the fault injection of the serve command.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "pneumo/model/json_io.hpp"
+#include "pneumo/model/log_io.hpp"
+#include "runtime/runtime_test_support.hpp"
+
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kRun = PNEUMO_BINARY_DIR "/apps/pneumo-run";
+const std::string kRig = PNEUMO_BINARY_DIR "/apps/pneumo-rig";
+
+struct Output {
+  int exit_code;
+  std::string out;  // stdout and stderr together
+};
+
+std::string ReadAll(FILE* pipe) {
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
+  return out;
+}
+
+Output RunCommand(const std::string& command) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  std::string out = ReadAll(pipe);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+// A `pneumo-rig serve` on an ephemeral port, for one session.
+class Server {
+ public:
+  explicit Server(const std::string& flags) {
+    pipe_ = popen((kRig + " serve --port 0 --connect-timeout 10 --rt " + flags + " 2>&1").c_str(),
+                  "r");
+    std::array<char, 512> line{};
+    if (pipe_ && std::fgets(line.data(), line.size(), pipe_)) first_line_ = line.data();
+    const auto at = first_line_.find("127.0.0.1:");
+    if (at != std::string::npos) port_ = std::stoi(first_line_.substr(at + 10));
+  }
+  ~Server() { (void)Finish(); }
+  std::string url() const { return "udp://127.0.0.1:" + std::to_string(port_); }
+  int port() const { return port_; }
+  // Waits for the session to end; the server's output after its first line.
+  std::string Finish() {
+    if (!pipe_) return rest_;
+    rest_ = ReadAll(pipe_);
+    pclose(pipe_);
+    pipe_ = nullptr;
+    return rest_;
+  }
+
+ private:
+  FILE* pipe_{};
+  std::string first_line_, rest_;
+  int port_{0};
+};
+
+// data/gains_smooth.json when it exists (hand-tuned), else the same kind of gains built here.
+std::string WorkingGains(const std::filesystem::path& dir) {
+  const std::string shipped = PNEUMO_SOURCE_DIR "/data/gains_smooth.json";
+  if (std::filesystem::exists(shipped)) return shipped;
+  const std::string path = (dir / "gains.json").string();
+  pneumo::model::WriteGains(path, pneumo::test::HandTunedGains());
+  return path;
+}
+
+std::string Metadata(const pneumo::model::RigLog& log, const std::string& key) {
+  for (const auto& [k, v] : log.metadata)
+    if (k == key) return v;
+  return "";
+}
+
+struct Session {
+  Output run;
+  std::string server;
+  pneumo::model::RigLog log;
+};
+
+Session RunAgainstServer(const std::string& serve_flags, const std::string& run_flags = "") {
+  const auto dir = pneumo::test::TestDir();
+  const std::string log = (dir / "run.csv").string();
+  Server server(serve_flags);
+  EXPECT_GT(server.port(), 0) << "the server did not print its port";
+  Session s;
+  s.run = RunCommand(kRun + " " + WorkingGains(dir) + " --allow-unverified --rt --bench " +
+              server.url() + " --log " + log + " " + run_flags);
+  s.server = server.Finish();
+  if (std::filesystem::exists(log)) s.log = pneumo::model::ReadLog(log);  // throws if broken
+  return s;
+}
+
+TEST(EndToEnd, TracksThePaperTrajectoryOverUdp) {
+  const Session s = RunAgainstServer("--initial-position -0.125 --seed 3");
+  ASSERT_EQ(s.run.exit_code, 0) << s.run.out;
+  EXPECT_THAT(s.run.out, HasSubstr("completed at t = 4.560 s"));
+  EXPECT_THAT(s.run.out, HasSubstr("period jitter p50"));
+  EXPECT_THAT(s.run.out, HasSubstr("max |e|"));
+  EXPECT_THAT(s.server, HasSubstr("stopped by the controller"));
+  // On a loaded machine a sample can be overtaken by the next one (counted as missed): the log
+  // holds every answered sample, up to the last one at 4.56 s.
+  ASSERT_GE(s.log.size(), 1130u);
+  EXPECT_NEAR(s.log.t_s.back(), 4.56, 1e-9);
+  EXPECT_EQ(s.log.y_ref_m.size(), s.log.size());
+  EXPECT_EQ(Metadata(s.log, "unverified"), "true");
+  double max_error = 0.0;
+  for (std::size_t k = 0; k < s.log.size(); ++k)
+    max_error = std::max(max_error, std::abs(s.log.y_m[k] - s.log.y_ref_m[k]));
+  EXPECT_LT(max_error, 3e-3) << s.run.out;
+}
+
+TEST(EndToEnd, StartsWithAnApproachWhenTheCarriageIsElsewhere) {
+  const Session s = RunAgainstServer("--initial-position 0.05 --seed 4");
+  ASSERT_EQ(s.run.exit_code, 0) << s.run.out;
+  ASSERT_GT(s.log.size(), 1141u);
+  EXPECT_NEAR(s.log.y_ref_m.front(), s.log.y_m.front(), 1e-9);
+}
+
+// Supervisor spec: more than 5 of the last 50 samples lost (or 3 in a row, or the bench's
+// watchdog) is a safety stop, not a ride-through.
+TEST(EndToEnd, TwentyPercentLossEndsInASafeStopWithTheLogIntact) {
+  const Session s = RunAgainstServer("--initial-position -0.125 --drop-fraction 0.2 --seed 5");
+  EXPECT_EQ(s.run.exit_code, 3) << s.run.out;
+  EXPECT_THAT(s.run.out, HasSubstr("safety stop at t = "));
+  ASSERT_GT(s.log.size(), 0u);
+  EXPECT_THAT(Metadata(s.log, "stop"), HasSubstr("safety stop"));
+  EXPECT_EQ(s.log.u_V.back(), 0.0);
+}
+
+// Supervisor spec: single late samples ride through (only 3 late in a row trip).
+TEST(EndToEnd, OccasionalDelaysRideThrough) {
+  const Session s = RunAgainstServer(
+      "--initial-position -0.125 --delay-fraction 0.02 --delay-ms 3 --seed 6");
+  ASSERT_EQ(s.run.exit_code, 0) << s.run.out;
+  EXPECT_THAT(s.server, HasSubstr("delays"));
+  EXPECT_NEAR(s.log.t_s.back(), 4.56, 1e-9);
+  EXPECT_THAT(s.run.out, ::testing::Not(HasSubstr("late 0,"))) << s.run.out;
+}
+
+TEST(EndToEnd, ANonFiniteMeasurementStopsAtThatSample) {
+  const Session s = RunAgainstServer("--initial-position -0.125 --nan-after 300");
+  EXPECT_EQ(s.run.exit_code, 3) << s.run.out;
+  EXPECT_THAT(s.run.out, HasSubstr("a non-finite sensor value"));
+  EXPECT_THAT(s.run.out, HasSubstr("non-finite 1"));
+  // The handshake used seq 1; the log holds seq 2 ... 299, every sample before the bad one.
+  ASSERT_GT(s.log.size(), 290u);
+  EXPECT_NEAR(s.log.t_s.back(), (299 - 2) * 0.004, 1e-9);
+}
+
+TEST(EndToEnd, FrozenSensorsStopWithinThreeSamples) {
+  const Session s = RunAgainstServer("--initial-position -0.125 --freeze-after 300");
+  EXPECT_EQ(s.run.exit_code, 3) << s.run.out;
+  EXPECT_THAT(s.run.out, HasSubstr("frozen sensors"));
+  // seq 300 and 301 repeat seq 299: tripped at 301, the 2nd frozen sample, which is logged.
+  ASSERT_GT(s.log.size(), 290u);
+  EXPECT_NEAR(s.log.t_s.back(), (301 - 2) * 0.004, 1e-9);
+}
+
+TEST(EndToEnd, ABenchThatGoesSilentStopsAfterThreeMissingSamples) {
+  const Session s = RunAgainstServer("--initial-position -0.125 --stop-after 300");
+  EXPECT_EQ(s.run.exit_code, 3) << s.run.out;
+  EXPECT_THAT(s.run.out, HasSubstr("measurements missing several samples in a row (3 in a row)"));
+  EXPECT_THAT(s.server, HasSubstr("went silent after seq 300"));
+  ASSERT_GT(s.log.size(), 290u);
+  EXPECT_NEAR(s.log.t_s.back(), (300 - 2) * 0.004, 1e-9);  // seq 2 ... 300
+}
+
+TEST(EndToEnd, RefusesGainsForAnotherSampleTime) {
+  const auto dir = pneumo::test::TestDir();
+  pneumo::model::Gains g = pneumo::test::HandTunedGains();
+  g.controller.sample_time_s = 0.005;
+  const std::string path = (dir / "gains_5ms.json").string();
+  pneumo::model::WriteGains(path, g);
+  Server server("");
+  const Output r = RunCommand(kRun + " " + path + " --allow-unverified --bench " + server.url());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.out, HasSubstr("gains_5ms.json: /controller/sample_time_s: 0.005 s, but the "
+                               "bench samples every 0.004 s"));
+  EXPECT_THAT(server.Finish(), HasSubstr("stopped by the controller"));
+}
+
+TEST(EndToEnd, RefusesGainsWithoutACertificate) {
+  const auto dir = pneumo::test::TestDir();
+  const std::string path = (dir / "hand.json").string();
+  pneumo::model::WriteGains(path, pneumo::test::HandTunedGains());
+  Server server("");
+  const Output r = RunCommand(kRun + " " + path + " --bench " + server.url());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.out, HasSubstr("hand.json: /certificate: missing"));
+  EXPECT_THAT(r.out, HasSubstr("--allow-unverified"));
+}
+
+TEST(EndToEnd, RefusesAnotherSchema) {
+  const auto dir = pneumo::test::TestDir();
+  const std::string path = (dir / "old.json").string();
+  std::ofstream(path) << R"({"schema": "pneumo.gains/0"})";
+  const Output r = RunCommand(kRun + " " + path + " --bench sim");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.out, HasSubstr("old.json"));
+  EXPECT_THAT(r.out, HasSubstr("/schema"));
+}
+
+TEST(EndToEnd, SimBenchRunsInProcess) {
+  const auto dir = pneumo::test::TestDir();
+  const Output r = RunCommand(kRun + " " + WorkingGains(dir) + " --allow-unverified --bench sim --log " +
+                       (dir / "sim.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(pneumo::model::ReadLog((dir / "sim.csv").string()).size(), 1141u);
+}
+
+}  // namespace

@@ -1,0 +1,99 @@
+#include "pneumo/runtime/gains_gate.hpp"
+
+#include <fstream>
+#include <limits>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "pneumo/model/errors.hpp"
+#include "pneumo/model/json_io.hpp"
+#include "runtime/runtime_test_support.hpp"
+
+namespace pneumo::runtime {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string Refusal(const model::Gains& g, double bench_sample_time_s = 0.004,
+                    GateOptions options = {}) {
+  try {
+    (void)CheckGains(g, "gains.json", bench_sample_time_s, options);
+  } catch (const model::FormatError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(GainsGate, AcceptsCertifiedAndValidatedGains) {
+  const GateResult r = CheckGains(test::CertifiedGains(), "gains.json", 0.004, {});
+  EXPECT_TRUE(r.verified);
+  EXPECT_TRUE(r.waived.empty());
+}
+
+TEST(GainsGate, RefusesAnotherSampleTimeNamingBoth) {
+  const std::string what = Refusal(test::CertifiedGains(), 0.005);
+  EXPECT_THAT(what, HasSubstr("gains.json: /controller/sample_time_s: 0.004 s"));
+  EXPECT_THAT(what, HasSubstr("the bench samples every 0.005 s"));
+}
+
+TEST(GainsGate, RefusesGainsWithoutACertificate) {
+  model::Gains g = test::CertifiedGains();
+  g.certificate = nullptr;
+  EXPECT_THAT(Refusal(g), HasSubstr("gains.json: /certificate: missing"));
+}
+
+TEST(GainsGate, RefusesACertificateThatDoesNotHold) {
+  model::Gains g = test::CertifiedGains();
+  g.certificate["holds"] = false;
+  EXPECT_THAT(Refusal(g), HasSubstr("gains.json: /certificate/holds is false"));
+  g.certificate.erase("holds");
+  EXPECT_THAT(Refusal(g), HasSubstr("gains.json: /certificate/holds: missing"));
+}
+
+TEST(GainsGate, RefusesAFailedOrMissingValidation) {
+  model::Gains g = test::CertifiedGains();
+  g.validation["passed"] = false;
+  EXPECT_THAT(Refusal(g), HasSubstr("gains.json: /validation/passed is false"));
+  g.validation = nullptr;
+  EXPECT_THAT(Refusal(g), HasSubstr("gains.json: /validation: missing"));
+}
+
+TEST(GainsGate, RefusesAnUnusableLawAndNonFiniteValues) {
+  model::Gains g = test::CertifiedGains();
+  g.controller.alpha_M = 10.0;  // below alpha_m
+  EXPECT_THAT(Refusal(g), HasSubstr("/controller/alpha_M: the twisting law needs alpha_M > alpha_m"));
+  g = test::CertifiedGains();
+  g.controller.lambda_per_s = std::numeric_limits<double>::infinity();
+  EXPECT_THAT(Refusal(g), HasSubstr("/controller/lambda_per_s: not a finite number"));
+  g = test::CertifiedGains();
+  g.model.flow.N.psi_pos_kg_per_s_V[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT(Refusal(g), HasSubstr("/model/flow/N/psi_pos_kg_per_s_V/2: not a finite number"));
+}
+
+TEST(GainsGate, AllowUnverifiedLetsHandTunedGainsThroughAndSaysWhat) {
+  const GateResult r =
+      CheckGains(test::HandTunedGains(), "gains.json", 0.004, {.allow_unverified = true});
+  EXPECT_FALSE(r.verified);
+  ASSERT_EQ(r.waived.size(), 2u);
+  EXPECT_THAT(r.waived[0], HasSubstr("/certificate: missing"));
+  // ...but not another sample time.
+  EXPECT_THAT(Refusal(test::HandTunedGains(), 0.002, {.allow_unverified = true}),
+              HasSubstr("/controller/sample_time_s"));
+}
+
+TEST(GainsGate, TheReaderRefusesAnotherSchema) {
+  const auto path = test::TestDir() / "gains.json";
+  nlohmann::json j = model::ToJson(test::CertifiedGains());
+  j["schema"] = "pneumo.gains/2";
+  std::ofstream(path) << j.dump();
+  try {
+    (void)model::ReadGains(path.string());
+    FAIL() << "accepted";
+  } catch (const model::FormatError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/schema"));
+  }
+}
+
+}  // namespace
+}  // namespace pneumo::runtime

@@ -1,0 +1,40 @@
+// Helpers of the runtime tests: working hand-tuned gains on the paper's model.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "pneumo/model/gains.hpp"
+#include "support/paper_model.hpp"
+
+namespace pneumo::test {
+
+// alpha_m = 20, alpha_M = 80 m/s^3, lambda = 30 /s at 4 ms: track the paper trajectory well on
+// the virtual rig. No certificate, no validation: they need --allow-unverified.
+inline model::Gains HandTunedGains() {
+  model::Gains g;
+  g.controller = {.law = "twisting", .alpha_m = 20.0, .alpha_M = 80.0, .lambda_per_s = 30.0,
+                  .sample_time_s = 0.004, .u_max_V = 10.0};
+  g.model = PaperModel();
+  return g;
+}
+
+inline model::Gains CertifiedGains() {
+  model::Gains g = HandTunedGains();
+  g.certificate = {{"method", "test"}, {"holds", true}};
+  g.validation = {{"runs", 10}, {"passed", true}};
+  return g;
+}
+
+inline std::filesystem::path TestDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  auto dir = std::filesystem::temp_directory_path() /
+             ("pneumo_runtime_" + std::string(info->test_suite_name()) + "_" + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace pneumo::test
