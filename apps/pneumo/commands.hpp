@@ -14,5 +14,7 @@ struct Command {
 };
 
 Command AddSimulateCommand(CLI::App* app);
+Command AddSynthesizeCommand(CLI::App* app);
+Command AddCheckGainsCommand(CLI::App* app);
 
 }  // namespace pneumo::apps

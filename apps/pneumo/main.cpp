@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(PNEUMO_VERSION));
   const std::vector<pneumo::apps::Command> commands = {
       pneumo::apps::AddSimulateCommand(&app),
+      pneumo::apps::AddSynthesizeCommand(&app),
+      pneumo::apps::AddCheckGainsCommand(&app),
   };
   try {
     app.parse(argc, argv);

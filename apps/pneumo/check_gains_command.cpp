@@ -1,0 +1,96 @@
+// pneumo check-gains: certified margins of eq. 18 and saturation for any gains file.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "pneumo/model/json_io.hpp"
+#include "pneumo/synthesize/synthesize.hpp"
+
+namespace pneumo::apps {
+namespace {
+
+struct CheckArgs {
+  std::string gains_path, box_path;
+  bool json{false};
+  int threads{2};
+};
+
+int RunCheckGains(const CheckArgs& a) {
+  const model::Gains gains = model::ReadGains(a.gains_path);
+  const nlohmann::json& cert = gains.certificate;
+  const bool has_cert = cert.is_object();
+  // The box: --box, else the certificate's, else Table I. The domain: the certificate's, else
+  // the paper's state box for the paper's trajectory.
+  model::UncertaintyBox box;
+  if (!a.box_path.empty())
+    box = model::ReadBox(a.box_path);
+  else if (has_cert && cert.contains("box"))
+    box = model::BoxFromJson(cert.at("box"), a.gains_path, "/certificate/box");
+  const double fraction =
+      has_cert && cert.contains("box_fraction") ? cert.at("box_fraction").get<double>() : 1.0;
+  const synthesize::Domain domain =
+      has_cert && cert.contains("domain")
+          ? synthesize::DomainFromJson(cert.at("domain"), a.gains_path, "/certificate/domain")
+          : synthesize::PaperDomain(gains.model, model::PaperTrajectory(gains.model.geometry.stroke_m));
+  synthesize::BoundsOptions options;
+  options.threads = a.threads;
+  const model::ControllerSettings& g = gains.controller;
+  const synthesize::Certificate c =
+      synthesize::Certify(gains.model, box, fraction, domain, g, options);
+  if (a.json) {
+    std::cout << synthesize::ToJson(c, gains.model).dump() << "\n";
+    return c.holds ? 0 : 1;
+  }
+  std::printf("gains alpha_m %.6g, alpha_M %.6g m/s^3, lambda %.6g 1/s, u_max %.3g V\n", g.alpha_m,
+              g.alpha_M, g.lambda_per_s, g.u_max_V);
+  std::printf("domain: %s, %zu box(es); box fraction %.4g\n",
+              has_cert && cert.contains("domain") ? "the certificate's" : "the paper's state box",
+              domain.size(), fraction);
+  const synthesize::CertifiedBounds& b = c.bounds;
+  std::printf("  C   <= %.6g (reached %.6g)   K_m >= %.6g (reached %.6g)   K_M <= %.6g (reached %.6g)\n",
+              b.C.upper, b.C.lower, b.K_m.lower, b.K_m.upper, b.K_M.upper, b.K_M.lower);
+  auto verdict = [](bool ok) { return ok ? "ok" : "FAILS"; };
+  std::printf("  K_m alpha_m - C                       = %12.6g  (> 0)       %s\n",
+              c.alpha_m_Km_minus_C, verdict(c.alpha_m_Km_minus_C > 0));
+  std::printf("  (K_m alpha_M - C) - (K_M alpha_m + C) = %12.6g  (> 0)       %s\n",
+              c.twisting_margin, verdict(c.twisting_margin > 0));
+  std::printf("  u_peak                                = %12.6g V (<= %.3g V) %s\n", c.u_peak_V,
+              g.u_max_V, verdict(c.u_peak_V <= g.u_max_V));
+  if (c.alpha_m_Km_minus_C <= 0)
+    std::printf("  -> alpha_m must exceed C / K_m = %.6g m/s^3.\n", b.C.upper / b.K_m.lower);
+  if (c.twisting_margin <= 0)
+    std::printf("  -> alpha_M must exceed (K_M alpha_m + 2 C) / K_m = %.6g m/s^3.\n",
+                (b.K_M.upper * g.alpha_m + 2 * b.C.upper) / b.K_m.lower);
+  if (c.u_peak_V > g.u_max_V)
+    std::printf("  -> the law u = (v_c - A0) / B0 asks up to %.6g V: B0 (m/s^3 per V) falls to %.4g\n"
+                "     on this domain, so |v_c| = alpha_M = %.6g alone needs alpha_M / B0 = %.6g V,\n"
+                "     %.3g times u_max. The output would sit on the clip: eq. 18 then says nothing.\n",
+                c.u_peak_V, c.min_B0, g.alpha_M, g.alpha_M / c.min_B0, c.u_peak_V / g.u_max_V);
+  std::printf("%s\n", c.holds ? "the conditions hold: gains certified on this domain and box"
+                              : "the conditions do NOT hold");
+  return c.holds ? 0 : 1;
+}
+
+}  // namespace
+
+Command AddCheckGainsCommand(CLI::App* app) {
+  auto args = std::make_shared<CheckArgs>();
+  CLI::App* cmd = app->add_subcommand(
+      "check-gains",
+      "Recompute certified C, K_m, K_M for a gains file (its certificate's domain and box, or the\n"
+      "paper's state box and Table I) and print the margins of eq. 18 and the peak input.\n"
+      "Exit 0 only if the conditions hold, 1 if not. Example:\n"
+      "  pneumo check-gains gains.json --box data/box_table1.json");
+  cmd->add_option("gains", args->gains_path, "pneumo.gains/1 file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--box", args->box_path, "pneumo.box/1 file (default: the certificate's, or Table I)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--threads", args->threads, "threads of the branch and bound")->check(CLI::Range(1, 64));
+  cmd->add_flag("--json", args->json, "print the recomputed certificate block as JSON");
+  return {cmd, [args] { return RunCheckGains(*args); }};
+}
+
+}  // namespace pneumo::apps

@@ -1,0 +1,10 @@
+find_package(NLopt REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+file(GLOB PNEUMO_SYNTHESIZE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(pneumo_synthesize ${PNEUMO_SYNTHESIZE_SOURCES})
+add_library(pneumo::synthesize ALIAS pneumo_synthesize)
+target_include_directories(pneumo_synthesize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pneumo_synthesize PUBLIC pneumo::model
+  PRIVATE NLopt::nlopt Boost::headers PkgConfig::IPOPT Threads::Threads)
