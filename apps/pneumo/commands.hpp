@@ -16,5 +16,6 @@ struct Command {
 Command AddSimulateCommand(CLI::App* app);
 Command AddSynthesizeCommand(CLI::App* app);
 Command AddCheckGainsCommand(CLI::App* app);
+Command AddValidateCommand(CLI::App* app);
 
 }  // namespace pneumo::apps

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
       pneumo::apps::AddSimulateCommand(&app),
       pneumo::apps::AddSynthesizeCommand(&app),
       pneumo::apps::AddCheckGainsCommand(&app),
+      pneumo::apps::AddValidateCommand(&app),
   };
   try {
     app.parse(argc, argv);

@@ -14,12 +14,17 @@ void Trace::Clear() {
 ClosedLoopSimulator::ClosedLoopSimulator(const model::Trajectory& trajectory)
     : trajectory_(&trajectory), metrics_(trajectory) {}
 
+ClosedLoopSimulator::ClosedLoopSimulator(const model::Trajectory& trajectory,
+                                         const MetricsOptions& options)
+    : trajectory_(&trajectory), metrics_(trajectory, options) {}
+
 std::size_t ClosedLoopSimulator::samples(double sample_time_s) const {
   return static_cast<std::size_t>(std::floor(trajectory_->duration_s() / sample_time_s + 1e-9)) + 1;
 }
 
 RunResult ClosedLoopSimulator::Run(model::Plant* plant, model::TwistingLaw* law, Trace* trace) {
   const double Ts = law->settings().sample_time_s;
+  const double lambda = law->settings().lambda_per_s;
   const std::size_t n = samples(Ts);
   plant->Reset(trajectory_->initial_position_m());
   law->Reset();
@@ -32,7 +37,9 @@ RunResult ClosedLoopSimulator::Run(model::Plant* plant, model::TwistingLaw* law,
     const model::ReferencePoint ref = trajectory_->At(t);
     const model::LawOutput out = law->Step(m, ref);
     const model::State truth = plant->true_state();
-    metrics_.Add(t, truth.y_m, ref.y_m, out.u_V, out.saturated);
+    // The true sliding variable (eq. 12 on the true state), for the time to reach 2-sliding.
+    const double s_true = truth.v_m_s - ref.dy_m_s + lambda * (truth.y_m - ref.y_m);
+    metrics_.Add(t, truth.y_m, ref.y_m, out.u_V, out.saturated, s_true);
     result.stopped_at_end_stop |= (m.status & model::kStatusEndStop) != 0;
     if (trace) {
       trace->t_s.push_back(t);

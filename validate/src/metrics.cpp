@@ -6,7 +6,12 @@
 namespace pneumo::validate {
 
 MetricsAccumulator::MetricsAccumulator(const model::Trajectory& trajectory, double steady_window_s)
-    : trajectory_(&trajectory) {
+    : MetricsAccumulator(trajectory, MetricsOptions{.steady_window_s = steady_window_s}) {}
+
+MetricsAccumulator::MetricsAccumulator(const model::Trajectory& trajectory,
+                                       const MetricsOptions& options)
+    : trajectory_(&trajectory), sliding_band_m_s_(options.sliding_band_m_s) {
+  const double steady_window_s = options.steady_window_s;
   const auto& segments = trajectory.segments();
   for (std::size_t i = 0; i < segments.size(); ++i) {
     if (segments[i].kind != model::Segment::Kind::kHold) continue;
@@ -19,10 +24,17 @@ void MetricsAccumulator::Reset() {
   for (Window& w : windows_) w.sum_abs_error = 0.0, w.count = 0;
   sum_sq_error_ = sum_sq_du_ = total_variation_ = max_error_ = max_error_moves_ = 0.0;
   previous_u_ = 0.0;
-  count_ = saturated_ = 0;
+  last_outside_s_ = -1.0;
+  count_ = saturated_ = in_band_ = 0;
 }
 
-void MetricsAccumulator::Add(double t_s, double y_m, double y_ref_m, double u_V, bool saturated) {
+void MetricsAccumulator::Add(double t_s, double y_m, double y_ref_m, double u_V, bool saturated,
+                             double s) {
+  if (std::abs(s) <= sliding_band_m_s_) {
+    ++in_band_;
+  } else {
+    last_outside_s_ = t_s;
+  }
   const double e = std::abs(y_m - y_ref_m);
   max_error_ = std::max(max_error_, e);
   const std::size_t segment = trajectory_->SegmentAt(t_s);
@@ -58,6 +70,9 @@ Metrics MetricsAccumulator::Finish(double sample_time_s) const {
     m.u_total_variation_V_per_s = total_variation_ / ((n - 1.0) * sample_time_s);
   }
   m.saturated_fraction = static_cast<double>(saturated_) / n;
+  m.sliding_fraction = static_cast<double>(in_band_) / n;
+  // The band is reached at the sample after the last one outside it.
+  m.time_to_2sliding_s = last_outside_s_ < 0.0 ? 0.0 : last_outside_s_ + sample_time_s;
   return m;
 }
 

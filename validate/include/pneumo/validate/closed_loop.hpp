@@ -28,6 +28,7 @@ struct RunResult {
 class ClosedLoopSimulator {
  public:
   explicit ClosedLoopSimulator(const model::Trajectory& trajectory);
+  ClosedLoopSimulator(const model::Trajectory& trajectory, const MetricsOptions& options);
 
   // Resets plant and law, runs the whole trajectory (plus nothing after it). When `trace` is not
   // null it receives every sample.

@@ -16,7 +16,17 @@ struct Metrics {
   double du_rms_V{};               // RMS of u[k] - u[k-1]: chattering per sample
   double u_total_variation_V_per_s{};
   double saturated_fraction{};     // fraction of samples where the law clipped u
+  // Time to reach 2-sliding: the first sample time from which the true sliding variable stays
+  // in |s| <= sliding_band_m_s until the end of the run (0 when it never leaves the band; the
+  // run's length, t_last + Ts, when the run ends outside the band).
+  double time_to_2sliding_s{};
+  double sliding_fraction{};       // fraction of samples with |s| <= sliding_band_m_s
   std::size_t samples{};
+};
+
+struct MetricsOptions {
+  double steady_window_s{0.5};     // the part of each hold, at its end, that counts as steady
+  double sliding_band_m_s{0.01};   // |s| below this counts as being on the sliding manifold
 };
 
 // Errors are those of the true position (not the noisy measurement).
@@ -24,9 +34,14 @@ class MetricsAccumulator {
  public:
   // `steady_window_s`: the part of each hold, at its end, that counts as steady state.
   explicit MetricsAccumulator(const model::Trajectory& trajectory, double steady_window_s = 0.5);
+  MetricsAccumulator(const model::Trajectory& trajectory, const MetricsOptions& options);
 
   void Reset();
-  void Add(double t_s, double y_m, double y_ref_m, double u_V, bool saturated);
+  // `s` is the true sliding variable of eq. 12 (m/s); the 5-argument form counts s = 0.
+  void Add(double t_s, double y_m, double y_ref_m, double u_V, bool saturated, double s);
+  void Add(double t_s, double y_m, double y_ref_m, double u_V, bool saturated) {
+    Add(t_s, y_m, y_ref_m, u_V, saturated, 0.0);
+  }
   Metrics Finish(double sample_time_s) const;
 
  private:
@@ -40,7 +55,9 @@ class MetricsAccumulator {
   double sum_sq_error_{}, sum_sq_du_{}, total_variation_{};
   double max_error_{}, max_error_moves_{};
   double previous_u_{};
-  std::size_t count_{}, saturated_{};
+  double sliding_band_m_s_{0.01};
+  double last_outside_s_{-1.0};    // time of the latest sample with |s| > band (-1: none)
+  std::size_t count_{}, saturated_{}, in_band_{};
 };
 
 }  // namespace pneumo::validate

@@ -1,0 +1,278 @@
+// pneumo validate: Monte Carlo of a gains file over the uncertainty box, a verdict from a spec,
+// the validation block written back into the gains file, JUnit XML and a report with plots.
+// Exit code: 0 pass, 1 fail, 2 error (main turns exceptions into 2).
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "commands.hpp"
+#include "pneumo/model/errors.hpp"
+#include "pneumo/model/json_io.hpp"
+#include "pneumo/rig/rig_params.hpp"
+#include "pneumo/validate/junit.hpp"
+#include "pneumo/validate/metric_table.hpp"
+#include "pneumo/validate/progress.hpp"
+#include "pneumo/validate/report.hpp"
+#include "pneumo/validate/validation.hpp"
+#include "pneumo/validate/validation_json.hpp"
+
+namespace pneumo::apps {
+namespace {
+
+struct ValidateArgs {
+  std::string gains_path;
+  std::string plant{"model"};
+  std::string box_path;
+  std::string spec_path;
+  std::size_t runs{1000};
+  std::uint64_t seed{1};
+  int threads{0};
+  std::string sampling{"lhs"};
+  std::string report_dir;
+  std::string junit_path;
+  std::optional<std::size_t> replay;
+  std::size_t falsify{0};
+  std::string trajectory_path;
+  std::string rig_path;
+  bool no_write{false};
+  std::string command_line;
+  // Which flags were given (replay takes the others from the validation block).
+  bool given_plant{}, given_runs{}, given_seed{}, given_sampling{};
+};
+
+std::string Percent(double x) { return std::to_string(static_cast<int>(std::lround(100 * x))); }
+
+// The command as a user would type it again (the flags that matter, with their values).
+std::string CommandLine(const ValidateArgs& a) {
+  std::string c = "pneumo validate " + a.gains_path + " --plant " + a.plant;
+  if (!a.box_path.empty()) c += " --box " + a.box_path;
+  if (!a.spec_path.empty()) c += " --spec " + a.spec_path;
+  c += " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed) + " --sampling " + a.sampling;
+  if (a.threads > 0) c += " --threads " + std::to_string(a.threads);
+  if (a.falsify > 0) c += " --falsify " + std::to_string(a.falsify);
+  if (a.replay) c += " --replay " + std::to_string(*a.replay);
+  if (!a.trajectory_path.empty()) c += " --trajectory " + a.trajectory_path;
+  if (!a.rig_path.empty()) c += " --rig " + a.rig_path;
+  if (!a.report_dir.empty()) c += " --report " + a.report_dir;
+  if (!a.junit_path.empty()) c += " --junit " + a.junit_path;
+  if (a.no_write) c += " --no-write";
+  return c;
+}
+
+// The box and where it came from: --box, else the certificate's box x box_fraction, else Table I.
+model::UncertaintyBox ChooseBox(const ValidateArgs& args, const model::Gains& gains,
+                                std::string* source) {
+  if (!args.box_path.empty()) {
+    *source = "--box " + args.box_path;
+    if (!gains.certificate.is_null()) *source += " (instead of the certificate's box)";
+    return model::ReadBox(args.box_path);
+  }
+  if (gains.certificate.is_object() && gains.certificate.contains("box")) {
+    const model::UncertaintyBox box =
+        model::BoxFromJson(gains.certificate.at("box"), args.gains_path, "/certificate/box");
+    double fraction = 1.0;
+    if (gains.certificate.contains("box_fraction")) {
+      const auto& f = gains.certificate.at("box_fraction");
+      if (!f.is_number() || !(f.get<double>() > 0.0))
+        throw model::FormatError(args.gains_path + ": /certificate/box_fraction: expected a positive number");
+      fraction = f.get<double>();
+    }
+    char text[96];
+    std::snprintf(text, sizeof text, "the certificate's box x box_fraction %.4g", fraction);
+    *source = text;
+    return validate::ScaledBox(box, fraction);
+  }
+  *source = "Table I (no certificate box, no --box)";
+  return model::UncertaintyBox{};
+}
+
+validate::Scenario MakeScenario(const ValidateArgs& args, const model::Gains& gains,
+                                std::string* box_source) {
+  validate::Scenario s;
+  s.gains = gains;
+  s.trajectory = args.trajectory_path.empty() ? model::PaperTrajectory(gains.model.geometry.stroke_m)
+                                              : model::ReadTrajectory(args.trajectory_path);
+  s.box = ChooseBox(args, gains, box_source);
+  s.plant = args.plant == "rig" ? validate::PlantKind::kRig : validate::PlantKind::kModel;
+  s.rig = args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
+  return s;
+}
+
+void PrintSummary(const validate::ValidationResult& r, const validate::Spec& spec) {
+  std::printf("%-28s %10s %10s %10s %10s  %s\n", "metric", "p50", "p95", "p99", "max", "(sample)");
+  for (const validate::MetricInfo& info : validate::MetricTable()) {
+    const validate::MetricSummary& s = validate::SummaryOf(r.aggregates, std::string(info.name));
+    const std::string label = std::string(info.name) + " [" + std::string(info.display_unit) + "]";
+    std::printf("  %-26s %10.4g %10.4g %10.4g %10.4g  (%zu)\n", label.c_str(),
+                s.p50 * info.display_scale, s.p95 * info.display_scale, s.p99 * info.display_scale,
+                s.max * info.display_scale, s.max_index);
+  }
+  std::printf("rules:\n");
+  for (const validate::RuleOutcome& o : r.verdict.rules) {
+    const validate::MetricInfo info = *validate::FindMetric(o.rule.metric);
+    std::string limit;
+    char text[64];
+    if (o.rule.min) std::snprintf(text, sizeof text, ">= %.4g ", *o.rule.min * info.display_scale), limit += text;
+    if (o.rule.max) std::snprintf(text, sizeof text, "<= %.4g ", *o.rule.max * info.display_scale), limit += text;
+    std::printf("  %-20s %-22s %s%-4s %5zu failing, worst %.4g (sample %zu)  %s\n", o.rule.name.c_str(),
+                o.rule.metric.c_str(), limit.c_str(), std::string(info.display_unit).c_str(), o.failures,
+                o.worst_value * info.display_scale, o.worst_index, o.failures ? "FAIL" : "ok");
+  }
+  if (r.worst_case) {
+    const validate::FalsifyResult& w = *r.worst_case;
+    std::printf("worst case: %zu simulations from sample %zu (%.3f mm): max |e| %.3f mm at mass %.1f kg, "
+                "broken rules:",
+                w.simulations, w.start_indices.front(), 1e3 * w.start_max_error_m,
+                1e3 * w.result.metrics.max_error_m, validate::TrueMass_kg(r.scenario, w.worst));
+    if (w.broken_rules.empty()) std::printf(" none");
+    for (const std::string& b : w.broken_rules) std::printf(" %s", b.c_str());
+    std::printf("\n");
+  }
+  std::printf("verdict: %s: %zu of %zu runs fail; %.0f %% upper bound on the failure probability %.4g "
+              "(limit %.4g)\n",
+              r.verdict.pass ? "PASS" : "FAIL", r.verdict.failures, r.verdict.runs, 100 * spec.confidence,
+              r.verdict.failure_probability_upper, spec.max_failure_probability);
+  for (const std::string& reason : r.verdict.reasons) std::printf("  - %s\n", reason.c_str());
+}
+
+int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec& spec) {
+  // Unless flags say otherwise, replay what the validation block says was run.
+  const nlohmann::json& v = gains.validation;
+  std::string from_block;
+  if (v.is_object()) {
+    if (!args.given_runs && v.contains("sampling")) args.runs = v.at("sampling").at("random_runs").get<std::size_t>(), from_block += " runs";
+    if (!args.given_seed && v.contains("seed")) args.seed = v.at("seed").get<std::uint64_t>(), from_block += " seed";
+    if (!args.given_sampling && v.contains("sampling")) args.sampling = v.at("sampling").at("method").get<std::string>(), from_block += " sampling";
+    if (!args.given_plant && v.contains("plant")) args.plant = v.at("plant").get<std::string>(), from_block += " plant";
+  }
+  std::string box_source;
+  validate::Scenario scenario = MakeScenario(args, gains, &box_source);
+  if (v.is_object() && v.contains("box") && args.box_path.empty()) {
+    scenario.box = model::BoxFromJson(v.at("box"), args.gains_path, "/validation/box");
+    box_source = "the validation block's box";
+  }
+  scenario.metrics.sliding_band_m_s = spec.sliding_band_m_s;
+  validate::SamplingOptions sampling{args.runs, args.seed, validate::ParseSamplingMethod(args.sampling), true};
+  const validate::SamplePlan plan(scenario.box, sampling);
+  validate::Trace trace;
+  const validate::RunRecord run = validate::ReplaySample(scenario, plan, *args.replay, &trace);
+  if (!from_block.empty()) std::printf("from the validation block:%s\n", from_block.c_str());
+  std::printf("sample %zu of %zu (%s, %s plant, seed %llu, %zu random %s), true mass %.2f kg, sensor seed %llu\n",
+              run.sample.index, plan.size(), validate::ToString(run.sample.kind).c_str(), args.plant.c_str(),
+              static_cast<unsigned long long>(args.seed), args.runs, args.sampling.c_str(),
+              validate::TrueMass_kg(scenario, run.sample.perturbation),
+              static_cast<unsigned long long>(run.sample.sensor_seed));
+  for (const validate::MetricInfo& info : validate::MetricTable())
+    std::printf("  %-28s %10.4g %s\n", std::string(info.name).c_str(), info.value(run.result) * info.display_scale,
+                std::string(info.display_unit).c_str());
+  const std::string dir = args.report_dir.empty() ? "replay_" + std::to_string(*args.replay) : args.report_dir;
+  validate::ReportOptions ro{args.gains_path, box_source, args.command_line, "", "gnuplot"};
+  const validate::ReportOutcome out = validate::WriteReplay(dir, scenario, spec, run, trace, ro);
+  std::printf("wrote %s (%s)\n", out.markdown_path.c_str(),
+              out.plots_ok ? "time series and 2 plots" : ("no plots: " + out.plot_message).c_str());
+  const auto broken = validate::BrokenRules(spec, run.result);
+  std::printf("sample %zu %s the spec", run.sample.index, broken.empty() ? "passes" : "FAILS");
+  for (const std::string& b : broken) std::printf(" %s", b.c_str());
+  std::printf("\n");
+  return broken.empty() ? 0 : 1;
+}
+
+int RunValidate(const ValidateArgs& args) {
+  const model::Gains gains = model::ReadGains(args.gains_path);
+  const validate::Spec spec = args.spec_path.empty() ? validate::DefaultSpec() : validate::ReadSpec(args.spec_path);
+  if (args.replay) return RunReplay(args, gains, spec);
+
+  std::string box_source;
+  const validate::Scenario scenario = MakeScenario(args, gains, &box_source);
+  validate::ValidationOptions options;
+  options.sampling = {args.runs, args.seed, validate::ParseSamplingMethod(args.sampling), true};
+  options.threads = args.threads > 0 ? args.threads
+                                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  options.falsify_budget = args.falsify;
+  options.keep_traces_below = args.report_dir.empty() ? 0 : 2000;
+  validate::ProgressLine progress("runs", validate::ProgressLine::StderrIsTerminal());
+  options.progress = [&progress](std::size_t done, std::size_t total) { progress.Update(done, total); };
+  const validate::ValidationResult r = validate::Validate(scenario, spec, options);
+  progress.Finish();
+
+  const auto& b = r.scenario.box;
+  std::printf("pneumo validate %s: %s plant, %zu runs (1 nominal + %zu corners + %zu %s), seed %llu, "
+              "%d threads, %.2f s\n",
+              args.gains_path.c_str(), args.plant.c_str(), r.monte_carlo.runs.size(), validate::kCornerCount,
+              args.runs, args.sampling.c_str(), static_cast<unsigned long long>(args.seed), r.monte_carlo.threads,
+              r.monte_carlo.wall_time_s);
+  std::printf("box: %s: mass ±%s %%, viscous ±%s %%, dry friction ±%s %%, phi ±%s %%, psi ±%s %% "
+              "(true mass %.1f-%.1f kg)\n",
+              box_source.c_str(), Percent(b.mass_rel).c_str(), Percent(b.viscous_rel).c_str(),
+              Percent(b.dry_friction_rel).c_str(), Percent(b.phi_rel).c_str(), Percent(b.psi_rel).c_str(),
+              gains.model.mechanics.mass_kg * (1 - b.mass_rel), gains.model.mechanics.mass_kg * (1 + b.mass_rel));
+  PrintSummary(r, spec);
+
+  if (!args.no_write) {
+    validate::WriteValidationIntoGains(args.gains_path, validate::ValidationBlock(r, spec, box_source));
+    std::printf("wrote the validation block into %s\n", args.gains_path.c_str());
+  }
+  if (!args.junit_path.empty()) {
+    validate::WriteJUnit(args.junit_path, r, spec, args.gains_path);
+    std::printf("wrote %s\n", args.junit_path.c_str());
+  }
+  if (!args.report_dir.empty()) {
+    char hint[160];
+    std::snprintf(hint, sizeof hint, "--plant %s --runs %zu --seed %llu --sampling %s", args.plant.c_str(),
+                  args.runs, static_cast<unsigned long long>(args.seed), args.sampling.c_str());
+    validate::ReportOptions ro{args.gains_path, box_source, args.command_line, hint, "gnuplot"};
+    const validate::ReportOutcome out = validate::WriteReport(args.report_dir, r, spec, ro);
+    if (out.plots_ok)
+      std::printf("wrote %s with %zu plots\n", out.markdown_path.c_str(), out.pngs.size());
+    else
+      std::printf("wrote %s WITHOUT plots: %s\n", out.markdown_path.c_str(), out.plot_message.c_str());
+  }
+  return r.verdict.pass ? 0 : 1;
+}
+
+}  // namespace
+
+Command AddValidateCommand(CLI::App* app) {
+  auto args = std::make_shared<ValidateArgs>();
+  CLI::App* cmd = app->add_subcommand(
+      "validate",
+      "Monte Carlo of a gains file over the uncertainty box (nominal, the 2^7 corners, random\n"
+      "samples), a verdict from a spec with a Clopper-Pearson bound, an optional worst-case search;\n"
+      "writes the validation block into the gains file. Exit 0 pass, 1 fail, 2 error. Example:\n"
+      "  pneumo validate gains.json --plant rig --runs 1000 --report report/ --junit validate.xml");
+  cmd->add_option("gains", args->gains_path, "pneumo.gains/1 file (its validation block is rewritten)")
+      ->required()->check(CLI::ExistingFile);
+  auto* plant = cmd->add_option("--plant", args->plant, "model: the perturbed nominal model; rig: the virtual rig, scaled")
+      ->check(CLI::IsMember({"model", "rig"}));
+  cmd->add_option("--box", args->box_path, "pneumo.box/1 (default: the certificate's box x box_fraction, else Table I)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--spec", args->spec_path, "pneumo.spec/1 pass rule (default: built in, = data/spec_default.json)")
+      ->check(CLI::ExistingFile);
+  auto* runs = cmd->add_option("--runs", args->runs, "random samples, besides the nominal and the 128 corners (default 1000)");
+  auto* seed = cmd->add_option("--seed", args->seed, "master seed: sample i uses a generator seeded from (seed, i)");
+  cmd->add_option("--threads", args->threads, "worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  auto* sampling = cmd->add_option("--sampling", args->sampling, "random samples: lhs (Latin hypercube) or uniform")
+      ->check(CLI::IsMember({"lhs", "uniform"}));
+  cmd->add_option("--report", args->report_dir, "directory for report.md and the PNG plots (or the replay's files)");
+  cmd->add_option("--junit", args->junit_path, "write JUnit XML: one test case per rule");
+  cmd->add_option("--replay", args->replay, "rerun sample K alone; writes its time series and plots");
+  cmd->add_option("--falsify", args->falsify, "worst-case search over the box with this many simulations");
+  cmd->add_option("--trajectory", args->trajectory_path, "pneumo.trajectory/1 file (default: the paper's)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--rig", args->rig_path, "pneumo.rig/1 parameters for --plant rig")->check(CLI::ExistingFile);
+  cmd->add_flag("--no-write", args->no_write, "do not write the validation block into the gains file");
+  return {cmd, [args, plant, runs, seed, sampling] {
+            args->given_plant = plant->count() > 0;
+            args->given_runs = runs->count() > 0;
+            args->given_seed = seed->count() > 0;
+            args->given_sampling = sampling->count() > 0;
+            args->command_line = CommandLine(*args);
+            return RunValidate(*args);
+          }};
+}
+
+}  // namespace pneumo::apps

@@ -1,0 +1,53 @@
+// Monte Carlo over a SamplePlan: every sample's closed-loop run, on std::thread workers.
+//
+// Workers take sample indices from a shared counter and write results at their index: each run
+// depends only on its own sample (factors and sensor seed), so the result is identical for any
+// thread count and any scheduling.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "pneumo/validate/closed_loop.hpp"
+#include "pneumo/validate/sampling.hpp"
+#include "pneumo/validate/scenario.hpp"
+
+namespace pneumo::validate {
+
+struct RunRecord {
+  Sample sample;
+  RunResult result;
+};
+
+// The signed error y - y_ref and the command u of one run, per sample (for envelopes).
+struct CompactTrace {
+  std::vector<float> error_m;
+  std::vector<float> u_V;
+};
+
+struct MonteCarloOptions {
+  int threads{1};                  // >= 1
+  // Runs with sample index < keep_traces_below keep their CompactTrace (memory: 8 bytes per
+  // sample per run; 1141 samples for the paper's trajectory).
+  std::size_t keep_traces_below{0};
+  // Called from the workers after each run with (runs done, total); must be thread-safe.
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+struct MonteCarloResult {
+  std::vector<RunRecord> runs;        // by sample index
+  std::vector<CompactTrace> traces;   // by sample index, for index < keep_traces_below
+  double wall_time_s{};
+  int threads{};
+};
+
+// Throws what a run throws (the first one, after every worker has stopped).
+MonteCarloResult RunMonteCarlo(const Scenario& scenario, const SamplePlan& plan,
+                               const MonteCarloOptions& options);
+
+// Sample `index` of the plan alone, with its full trace.
+RunRecord ReplaySample(const Scenario& scenario, const SamplePlan& plan, std::size_t index,
+                       Trace* trace);
+
+}  // namespace pneumo::validate

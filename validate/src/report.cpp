@@ -1,0 +1,412 @@
+#include "pneumo/validate/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "gnuplot.hpp"
+#include "pneumo/model/atomic_file.hpp"
+#include "pneumo/model/log_io.hpp"
+#include "pneumo/validate/metric_table.hpp"
+#include "pneumo/validate/monte_carlo.hpp"
+#include "pneumo/validate/validation_json.hpp"
+
+namespace pneumo::validate {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string F(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string F(const char* format, ...) {
+  char buffer[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buffer, sizeof buffer, format, args);
+  va_end(args);
+  return buffer;
+}
+
+// Text for a Markdown table cell: '|' would end the cell.
+std::string Cell(std::string_view text) {
+  std::string out;
+  for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+
+std::string Path(const std::string& dir, const std::string& name) {
+  return (fs::path(dir) / name).string();
+}
+
+// The plant model of a run, for a log's metadata (the true mass).
+model::Model PlantModelOf(const Scenario& scenario, const model::Perturbation& p) {
+  model::Model m = model::Perturbed(scenario.gains.model, p);
+  m.mechanics.mass_kg = TrueMass_kg(scenario, p);
+  return m;
+}
+
+// t [s], e [mm] (true position), u [V], y_ref [mm], y measured [mm], s [m/s].
+std::string TraceDat(const Trace& trace) {
+  std::string out = "# t_s error_mm u_V y_ref_mm y_measured_mm s_m_s\n";
+  for (std::size_t k = 0; k < trace.t_s.size(); ++k)
+    out += F("%.4f %.6f %.5f %.4f %.4f %.6g\n", trace.t_s[k],
+             1e3 * (trace.true_y_m[k] - trace.y_ref_m[k]), trace.u_V[k], 1e3 * trace.y_ref_m[k],
+             1e3 * trace.y_m[k], trace.s[k]);
+  return out;
+}
+
+// Per sample time: min, p5, p50, p95, max of e [mm] and of u [V] over the kept runs.
+std::string EnvelopeDat(const std::vector<CompactTrace>& traces, double Ts) {
+  std::string out = "# t_s e_min e_p5 e_p50 e_p95 e_max u_min u_p5 u_p50 u_p95 u_max (e in mm, u in V)\n";
+  if (traces.empty()) return out;
+  const std::size_t n = traces.front().error_m.size();
+  std::vector<double> e(traces.size()), u(traces.size());
+  const auto q = [](std::vector<double>& v, double p) {
+    const double h = (static_cast<double>(v.size()) - 1.0) * p;
+    const auto lo = static_cast<std::size_t>(std::floor(h));
+    const std::size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t r = 0; r < traces.size(); ++r) {
+      e[r] = 1e3 * static_cast<double>(traces[r].error_m[k]);
+      u[r] = static_cast<double>(traces[r].u_V[k]);
+    }
+    std::sort(e.begin(), e.end());
+    std::sort(u.begin(), u.end());
+    out += F("%.4f %.5f %.5f %.5f %.5f %.5f %.4f %.4f %.4f %.4f %.4f\n", static_cast<double>(k) * Ts,
+             e.front(), q(e, 0.05), q(e, 0.5), q(e, 0.95), e.back(), u.front(), q(u, 0.05),
+             q(u, 0.5), q(u, 0.95), u.back());
+  }
+  return out;
+}
+
+const Rule* RuleOn(const Spec& spec, const std::string& metric) {
+  for (const Rule& r : spec.rules)
+    if (r.metric == metric && r.max) return &r;
+  return nullptr;
+}
+
+std::string Limit(const Rule& r, const MetricInfo& info) {
+  std::string s;
+  std::string unit;
+  if (!info.display_unit.empty()) unit.append(" ").append(info.display_unit);
+  if (r.min) {
+    s += F(">= %.4g", *r.min * info.display_scale);
+    s += unit;
+  }
+  if (r.max) {
+    if (!s.empty()) s += ", ";
+    s += F("<= %.4g", *r.max * info.display_scale);
+    s += unit;
+  }
+  return s;
+}
+
+std::string Shown(const MetricInfo& info, double value) {
+  return F("%.4g", value * info.display_scale);
+}
+
+std::string FactorsText(const model::Perturbation& p) {
+  const Factors f = ToFactors(p);
+  std::string s;
+  for (std::size_t d = 0; d < kFactorCount; ++d)
+    s += F("%s%s %.3f", d ? ", " : "", FactorNames()[d], f[d]);
+  return s;
+}
+
+std::string Join(const std::vector<std::string>& v, const char* sep = ", ") {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : sep) + x;
+  return s.empty() ? "none" : s;
+}
+
+// Histogram of `values` (already in display units) as "centre count" lines, 40 bins.
+std::string HistogramDat(const std::vector<double>& values, double* width) {
+  const auto [lo_it, hi_it] = std::minmax_element(values.begin(), values.end());
+  const double lo = *lo_it, hi = *hi_it;
+  const int bins = 40;
+  *width = hi > lo ? (hi - lo) / bins : std::max(1e-9, std::abs(lo) * 0.01 + 1e-9);
+  std::vector<std::size_t> count(bins, 0);
+  for (double v : values)
+    ++count[static_cast<std::size_t>(std::clamp(static_cast<int>((v - lo) / *width), 0, bins - 1))];
+  std::string out = "# bin_centre count\n";
+  for (int b = 0; b < bins; ++b)
+    out += F("%.6g %zu\n", lo + (b + 0.5) * *width, count[static_cast<std::size_t>(b)]);
+  return out;
+}
+
+std::string TimePlots(const std::string& png_error, const std::string& png_control,
+                      const std::string& title, const std::vector<std::string>& error_curves,
+                      const std::vector<std::string>& control_curves) {
+  std::string gp = detail::PngPreamble();
+  gp += "set output '" + png_error + "'\n";
+  gp += "set title \"" + title + ": tracking error (cf. the paper's fig. 4 and 6)\"\n";
+  gp += "set xlabel 't [s]'\nset ylabel 'y - y_{ref} [mm]'\nset y2label 'y_{ref} [mm]'\n"
+        "set y2tics\nset ytics nomirror\n";
+  gp += "plot " + Join(error_curves, ", \\\n     ") + "\n";
+  gp += "unset y2tics\nunset y2label\nset ytics mirror\n";
+  gp += "set output '" + png_control + "'\n";
+  gp += "set title \"" + title + ": control input (cf. the paper's fig. 5)\"\n";
+  gp += "set ylabel 'u [V]'\n";
+  gp += "plot " + Join(control_curves, ", \\\n     ") + "\n";
+  return gp;
+}
+
+}  // namespace
+
+ReportOutcome WriteReport(const std::string& dir, const ValidationResult& r, const Spec& spec,
+                          const ReportOptions& options) {
+  fs::create_directories(dir);
+  ReportOutcome out;
+  out.markdown_path = Path(dir, "report.md");
+  const Scenario& sc = r.scenario;
+  const double Ts = sc.gains.controller.sample_time_s;
+  const std::vector<RunRecord>& runs = r.monte_carlo.runs;
+
+  // The curves: the nominal sample, the worst sample, and the worst case found, re-run with traces.
+  Trace nominal, worst, found;
+  const std::size_t worst_index = SummaryOf(r.aggregates, "max_error_m").max_index;
+  ReplaySample(sc, r.plan, 0, &nominal);
+  ReplaySample(sc, r.plan, worst_index, &worst);
+  model::WriteFileAtomically(Path(dir, "nominal.dat"), TraceDat(nominal));
+  model::WriteFileAtomically(Path(dir, "worst.dat"), TraceDat(worst));
+  if (r.worst_case) {
+    model::TwistingLaw law(sc.gains);
+    ClosedLoopSimulator simulator(sc.trajectory, sc.metrics);
+    RunPoint(sc, r.worst_case->worst, r.worst_case->sensor_seed, &simulator, &law, &found);
+    model::WriteFileAtomically(Path(dir, "worst_case.dat"), TraceDat(found));
+  }
+  model::WriteFileAtomically(Path(dir, "envelope.dat"), EnvelopeDat(r.monte_carlo.traces, Ts));
+
+  // Per run: index, true mass, max error [mm], RMS du [V], steady state [um], pass.
+  std::string runs_dat = "# index mass_kg max_error_mm du_rms_V steady_state_um pass\n";
+  std::vector<double> max_error_mm, du_rms;
+  for (const RunRecord& run : runs) {
+    const Metrics& m = run.result.metrics;
+    runs_dat += F("%zu %.3f %.5f %.5f %.3f %d\n", run.sample.index,
+                  TrueMass_kg(sc, run.sample.perturbation), 1e3 * m.max_error_m, m.du_rms_V,
+                  1e6 * m.steady_state_error_m, Passes(spec, run.result) ? 1 : 0);
+    max_error_mm.push_back(1e3 * m.max_error_m);
+    du_rms.push_back(m.du_rms_V);
+  }
+  model::WriteFileAtomically(Path(dir, "runs.dat"), runs_dat);
+  double width_error = 0, width_du = 0;
+  model::WriteFileAtomically(Path(dir, "hist_max_error.dat"), HistogramDat(max_error_mm, &width_error));
+  model::WriteFileAtomically(Path(dir, "hist_chattering.dat"), HistogramDat(du_rms, &width_du));
+
+  const std::string kept = F("%zu runs kept", r.monte_carlo.traces.size());
+  std::vector<std::string> e_curves, u_curves;
+  if (!r.monte_carlo.traces.empty()) {
+    e_curves.push_back("'envelope.dat' using 1:2:6 with filledcurves lc rgb '#dde6f5' title 'min-max, " + kept + "'");
+    e_curves.push_back("'' using 1:3:5 with filledcurves lc rgb '#a9bfe6' title '5-95 %'");
+    u_curves.push_back("'envelope.dat' using 1:7:11 with filledcurves lc rgb '#dde6f5' title 'min-max, " + kept + "'");
+    u_curves.push_back("'' using 1:8:10 with filledcurves lc rgb '#a9bfe6' title '5-95 %'");
+  }
+  e_curves.push_back("'nominal.dat' using 1:2 with lines lw 1.5 lc rgb '#1a7f37' title 'nominal (sample 0)'");
+  e_curves.push_back(F("'worst.dat' using 1:2 with lines lw 1.5 lc rgb '#c0392b' title 'worst sample (%zu)'", worst_index));
+  u_curves.push_back("'nominal.dat' using 1:3 with lines lw 1.5 lc rgb '#1a7f37' title 'nominal (sample 0)'");
+  u_curves.push_back(F("'worst.dat' using 1:3 with lines lw 1.2 lc rgb '#c0392b' title 'worst sample (%zu)'", worst_index));
+  if (r.worst_case) {
+    e_curves.push_back("'worst_case.dat' using 1:2 with lines lw 1.2 dt 2 lc rgb '#8e44ad' title 'worst case found'");
+    u_curves.push_back("'worst_case.dat' using 1:3 with lines lw 1 dt 2 lc rgb '#8e44ad' title 'worst case found'");
+  }
+  e_curves.push_back("'nominal.dat' using 1:4 axes x1y2 with lines lc rgb '#999999' dt 3 title 'y_{ref} (right axis)'");
+
+  std::string gp = TimePlots("error_vs_time.png", "control_vs_time.png",
+                             F("%zu runs on the %s plant", runs.size(), ToString(sc.plant).c_str()),
+                             e_curves, u_curves);
+  const auto limit_line = [](const Rule* rule, double scale) {
+    return rule ? F("set arrow 1 from %.6g, graph 0 to %.6g, graph 1 nohead lw 2 lc rgb '#c0392b'\n"
+                    "set label 1 'spec limit' at %.6g, graph 0.95 right offset -0.5,0 tc rgb '#c0392b'\n",
+                    *rule->max * scale, *rule->max * scale, *rule->max * scale)
+                : std::string();
+  };
+  gp += "set output 'hist_max_error.png'\nset title 'max |y - y_{ref}| over the runs'\n"
+        "set xlabel 'max |e| [mm]'\nset ylabel 'runs'\nset style fill solid 0.7 border -1\n";
+  gp += limit_line(RuleOn(spec, "max_error_m"), 1e3);
+  gp += F("set boxwidth %.6g\nplot 'hist_max_error.dat' using 1:2 with boxes lc rgb '#4a76c9' notitle\n",
+          width_error);
+  gp += "unset arrow 1\nunset label 1\n";
+  gp += "set output 'hist_chattering.png'\nset title 'chattering: RMS of u[k] - u[k-1] over the runs'\n"
+        "set xlabel 'RMS du [V]'\n";
+  gp += limit_line(RuleOn(spec, "du_rms_V"), 1.0);
+  gp += F("set boxwidth %.6g\nplot 'hist_chattering.dat' using 1:2 with boxes lc rgb '#4a76c9' notitle\n",
+          width_du);
+  gp += "unset arrow 1\nunset label 1\nset style fill empty\n";
+  gp += "set output 'max_error_vs_mass.png'\nset title 'max |e| of each run against its true mass'\n"
+        "set xlabel 'true mass [kg]'\nset ylabel 'max |e| [mm]'\n";
+  if (const Rule* rule = RuleOn(spec, "max_error_m"))
+    gp += F("set arrow 2 from graph 0, first %.6g to graph 1, first %.6g nohead lw 2 lc rgb '#c0392b'\n",
+            *rule->max * 1e3, *rule->max * 1e3);
+  gp += "plot 'runs.dat' using 2:($6 == 1 ? $3 : 1/0) with points pt 7 ps 0.5 lc rgb '#4a76c9' title 'passes', \\\n"
+        "     '' using 2:($6 == 0 ? $3 : 1/0) with points pt 7 ps 0.7 lc rgb '#c0392b' title 'fails'\n";
+  const std::vector<std::string> pngs = {"error_vs_time.png", "control_vs_time.png",
+                                         "hist_max_error.png", "hist_chattering.png",
+                                         "max_error_vs_mass.png"};
+  const detail::PlotOutcome plot = detail::RunGnuplot(dir, "plots.gp", gp, pngs, options.gnuplot);
+  out.plots_ok = plot.ok;
+  out.plot_message = plot.message;
+  if (plot.ok) out.pngs = pngs;
+
+  // The Markdown.
+  const Verdict& v = r.verdict;
+  std::ostringstream md;
+  md << "# Validation of `" << options.gains_path << "`\n\n";
+  md << "**Verdict: " << (v.pass ? "PASS" : "FAIL") << "**";
+  if (!v.pass) md << " — " << Join(v.reasons, "; ");
+  md << "\n\n";
+  if (!plot.ok) md << "> **No plots:** " << plot.message << ". The data (`*.dat`) and the script (`plots.gp`) are in this directory.\n\n";
+  md << "## Setup\n\n| | |\n|---|---|\n";
+  md << "| command | `" << options.command_line << "` |\n";
+  md << "| plant | " << ToString(sc.plant)
+     << (sc.plant == PlantKind::kModel ? " (eq. 1-4, Coulomb stick-slip, RK4 " + F("%.3g ms", 1e3 * sc.model_max_step_s) + ")"
+                                       : " (virtual rig: ISO 6358 valves with spool lag and leakage, Stribeck stick-slip, end stops)")
+     << " |\n";
+  md << "| gains | alpha_m " << sc.gains.controller.alpha_m << " m/s^3, alpha_M "
+     << sc.gains.controller.alpha_M << " m/s^3, lambda " << sc.gains.controller.lambda_per_s
+     << " 1/s, Ts " << 1e3 * Ts << " ms, u_max " << sc.gains.controller.u_max_V << " V |\n";
+  md << "| certificate | " << (sc.gains.certificate.is_null() ? "none" : "present") << " |\n";
+  md << "| trajectory | " << sc.trajectory.segments().size() << " segments, "
+     << F("%.4g s", sc.trajectory.duration_s()) << " |\n";
+  md << "| box | " << F("mass ±%.3g %%, viscous ±%.3g %%, dry friction ±%.3g %%, phi ±%.3g %%, psi ±%.3g %%",
+                        100 * sc.box.mass_rel, 100 * sc.box.viscous_rel, 100 * sc.box.dry_friction_rel,
+                        100 * sc.box.phi_rel, 100 * sc.box.psi_rel)
+     << " (" << options.box_source << ") |\n";
+  md << "| true mass | " << F("%.4g - %.4g kg", TrueMass_kg(sc, FromUnit(sc.box, Factors{-1, 0, 0, 0, 0, 0, 0})),
+                              TrueMass_kg(sc, FromUnit(sc.box, Factors{1, 0, 0, 0, 0, 0, 0})))
+     << " |\n";
+  md << "| sensors | noisy and quantized, seeded per sample |\n";
+  md << "| runs | " << runs.size() << " = 1 nominal + " << (r.plan.options().include_corners ? kCornerCount : 0)
+     << " corners + " << r.plan.options().random_runs << " " << ToString(r.plan.options().method) << " samples |\n";
+  md << "| seed | " << r.plan.options().seed << " |\n";
+  md << "| threads, wall time | " << r.monte_carlo.threads << ", " << F("%.2f s", r.monte_carlo.wall_time_s) << " |\n\n";
+
+  md << "## Spec and verdict\n\n";
+  if (!spec.description.empty()) md << spec.description << "\n\n";
+  md << "| rule | metric | limit | p50 | p95 | p99 | max | failing runs | worst sample |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  for (const RuleOutcome& o : v.rules) {
+    const MetricInfo info = *FindMetric(o.rule.metric);
+    const MetricSummary& s = SummaryOf(r.aggregates, o.rule.metric);
+    md << "| " << o.rule.name << " | `" << o.rule.metric << "` | " << Limit(o.rule, info) << " | "
+       << Shown(info, s.p50) << " | " << Shown(info, s.p95) << " | " << Shown(info, s.p99) << " | "
+       << Shown(info, s.max) << " | " << (o.failures ? "**" + std::to_string(o.failures) + "**" : "0")
+       << " | " << o.worst_index << " |\n";
+  }
+  md << "\n" << v.failures << " of " << v.runs << " runs break at least one rule (at most "
+     << spec.max_failed_runs << " allowed). One-sided " << F("%.0f", 100 * spec.confidence)
+     << " % Clopper-Pearson upper bound on the failure probability: **"
+     << F("%.4g", v.failure_probability_upper) << "** (limit " << F("%.4g", spec.max_failure_probability)
+     << "). The corners and the nominal sample are not random draws, so the bound is read as if "
+        "every run were one.\n\n";
+  if (!v.failing_indices.empty()) {
+    std::vector<std::string> idx;
+    for (std::size_t i : v.failing_indices) idx.push_back(std::to_string(i));
+    md << "Failing samples" << (v.failures > v.failing_indices.size() ? " (first 50)" : "") << ": "
+       << Join(idx) << ".\n\n";
+  }
+  for (const Rule& rule : spec.rules)
+    if (!rule.why.empty()) md << "- *" << rule.name << "*: " << rule.why << "\n";
+  md << "\n## Every metric over the runs\n\n| metric | unit | p50 | p95 | p99 | max | at sample |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (const MetricInfo& info : MetricTable()) {
+    const MetricSummary& s = SummaryOf(r.aggregates, std::string(info.name));
+    md << "| `" << info.name << "` — " << Cell(info.description) << " | " << info.display_unit << " | "
+       << Shown(info, s.p50) << " | " << Shown(info, s.p95) << " | " << Shown(info, s.p99) << " | "
+       << Shown(info, s.max) << " | " << s.max_index << " |\n";
+  }
+  md << "\nThe sliding band of the 2-sliding metrics is |s| <= " << sc.metrics.sliding_band_m_s
+     << " m/s (true state).\n\n## Worst runs (by max tracking error)\n\n"
+        "| sample | kind | mass [kg] | max e [mm] | steady [um] | RMS du [V] | saturated [%] | broken rules | factors |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i : r.aggregates.worst_by_error) {
+    const RunRecord& run = runs[i];
+    const Metrics& m = run.result.metrics;
+    md << "| " << i << " | " << ToString(run.sample.kind) << " | "
+       << F("%.1f", TrueMass_kg(sc, run.sample.perturbation)) << " | " << F("%.3f", 1e3 * m.max_error_m)
+       << " | " << F("%.1f", 1e6 * m.steady_state_error_m) << " | " << F("%.3f", m.du_rms_V) << " | "
+       << F("%.2f", 100 * m.saturated_fraction) << " | " << Join(BrokenRules(spec, run.result)) << " | "
+       << FactorsText(run.sample.perturbation) << " |\n";
+  }
+  md << "\nReplay one alone: `pneumo validate " << options.gains_path << " " << options.replay_hint
+     << " --replay " << worst_index << " --report DIR`\n\n";
+  md << "## Worst-case search\n\n";
+  if (!r.worst_case) {
+    md << "Not run (`--falsify BUDGET` runs it).\n\n";
+  } else {
+    const FalsifyResult& w = *r.worst_case;
+    std::vector<std::string> starts;
+    for (std::size_t i : w.start_indices) starts.push_back(std::to_string(i));
+    md << w.method << ", " << w.simulations << " simulations, started from samples " << Join(starts)
+       << " (best " << F("%.3f mm", 1e3 * w.start_max_error_m) << "), sensor seed " << w.sensor_seed
+       << ".\n\nWorst point found: max |e| **" << F("%.3f mm", 1e3 * w.result.metrics.max_error_m)
+       << "**, steady state " << F("%.1f um", 1e6 * w.result.metrics.steady_state_error_m)
+       << ", RMS du " << F("%.3f V", w.result.metrics.du_rms_V) << ", true mass "
+       << F("%.1f kg", TrueMass_kg(sc, w.worst)) << "; factors " << FactorsText(w.worst)
+       << ". Broken rules: " << Join(w.broken_rules) << ".\n\n";
+  }
+  md << "## Plots\n\n";
+  if (plot.ok) {
+    md << "Tracking error and control input against time: the nominal sample, the worst sample"
+       << (r.worst_case ? ", the worst case found" : "") << ", and envelopes over the first "
+       << r.monte_carlo.traces.size() << " runs.\n\n"
+       << "![tracking error](error_vs_time.png)\n\n![control input](control_vs_time.png)\n\n"
+       << "![max error histogram](hist_max_error.png)\n\n![chattering histogram](hist_chattering.png)\n\n"
+       << "![max error against mass](max_error_vs_mass.png)\n";
+  } else {
+    md << "None: " << plot.message << ".\n";
+  }
+  model::WriteFileAtomically(out.markdown_path, md.str());
+  return out;
+}
+
+ReportOutcome WriteReplay(const std::string& dir, const Scenario& scenario, const Spec& spec,
+                          const RunRecord& run, const Trace& trace, const ReportOptions& options) {
+  fs::create_directories(dir);
+  ReportOutcome out;
+  const std::string stem = F("sample_%zu", run.sample.index);
+  const double Ts = scenario.gains.controller.sample_time_s;
+  model::RigLog log = ToLog(trace, Ts, PlantModelOf(scenario, run.sample.perturbation));
+  log.rig = "pneumo validate --replay " + std::to_string(run.sample.index) + " (" +
+            ToString(scenario.plant) + " plant)";
+  model::WriteLog(Path(dir, stem + ".csv"), log);
+  model::WriteFileAtomically(Path(dir, stem + ".dat"), TraceDat(trace));
+  const std::string dat = "'" + stem + ".dat'";
+  const std::string gp = TimePlots(
+      stem + "_error.png", stem + "_control.png",
+      F("sample %zu (%s), %.1f kg", run.sample.index, ToString(run.sample.kind).c_str(),
+        TrueMass_kg(scenario, run.sample.perturbation)),
+      {dat + " using 1:2 with lines lw 1.5 lc rgb '#c0392b' title 'y - y_{ref}'",
+       dat + " using 1:4 axes x1y2 with lines lc rgb '#999999' dt 3 title 'y_{ref} (right axis)'"},
+      {dat + " using 1:3 with lines lw 1.2 lc rgb '#1f4e99' title 'u'"});
+  const std::vector<std::string> pngs = {stem + "_error.png", stem + "_control.png"};
+  const detail::PlotOutcome plot = detail::RunGnuplot(dir, stem + ".gp", gp, pngs, options.gnuplot);
+  out.plots_ok = plot.ok;
+  out.plot_message = plot.message;
+  if (plot.ok) out.pngs = pngs;
+  out.markdown_path = Path(dir, stem + ".md");
+  std::ostringstream md;
+  const bool pass = Passes(spec, run.result);
+  md << "# Sample " << run.sample.index << " of `" << options.gains_path << "`\n\n";
+  md << "**" << (pass ? "PASSES" : "FAILS") << " the spec**"
+     << (pass ? "" : " — broken: " + Join(BrokenRules(spec, run.result))) << "\n\n";
+  if (!plot.ok) md << "> **No plots:** " << plot.message << "\n\n";
+  md << "`" << options.command_line << "`\n\n";
+  md << "Kind " << ToString(run.sample.kind) << ", plant " << ToString(scenario.plant)
+     << ", true mass " << F("%.2f kg", TrueMass_kg(scenario, run.sample.perturbation))
+     << ", sensor seed " << run.sample.sensor_seed << "; factors " << FactorsText(run.sample.perturbation)
+     << ".\n\n| metric | value | unit |\n|---|---|---|\n";
+  for (const MetricInfo& info : MetricTable())
+    md << "| `" << info.name << "` | " << Shown(info, info.value(run.result)) << " | "
+       << info.display_unit << " |\n";
+  md << "\nTime series: `" << stem << ".csv` (pneumo.log/1, what the controller measured, with y_ref)"
+     << " and `" << stem << ".dat` (with the true position).\n\n";
+  if (plot.ok) md << "![error](" << pngs[0] << ")\n\n![control](" << pngs[1] << ")\n";
+  model::WriteFileAtomically(out.markdown_path, md.str());
+  return out;
+}
+
+}  // namespace pneumo::validate
