@@ -7,20 +7,12 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "stage_commands.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/synthesize/synthesize.hpp"
 
 namespace pneumo::apps {
 namespace {
-
-struct SynthesizeArgs {
-  std::string model_path, box_path, trajectory_path, output_path;
-  std::string domain{"paper"}, solver{"nlopt"}, objective{"accuracy"};
-  double u_max_V{10.0}, sample_time_s{0.004}, margin{0.10}, gap{0.05};
-  double pressure_margin_Pa{0.3e5};
-  int threads{2};
-  bool json{false};
-};
 
 void PrintBounds(const synthesize::Certificate& c) {
   const synthesize::CertifiedBounds& b = c.bounds;
@@ -31,6 +23,8 @@ void PrintBounds(const synthesize::Certificate& c) {
   std::printf("  u_peak certified <= %.6g V  reached %.6g V  (u_max %.3g V)\n", c.u_peak.upper,
               c.u_peak.lower, c.u_max_V);
 }
+
+}  // namespace
 
 int RunSynthesize(const SynthesizeArgs& a) {
   const model::Model nominal = model::ReadModel(a.model_path);
@@ -87,7 +81,6 @@ int RunSynthesize(const SynthesizeArgs& a) {
   return r.found ? 0 : 1;
 }
 
-}  // namespace
 
 Command AddSynthesizeCommand(CLI::App* app) {
   auto args = std::make_shared<SynthesizeArgs>();

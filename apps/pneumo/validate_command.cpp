@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "stage_commands.hpp"
 #include "pneumo/model/errors.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/rig/rig_params.hpp"
@@ -21,27 +22,6 @@
 
 namespace pneumo::apps {
 namespace {
-
-struct ValidateArgs {
-  std::string gains_path;
-  std::string plant{"model"};
-  std::string box_path;
-  std::string spec_path;
-  std::size_t runs{1000};
-  std::uint64_t seed{1};
-  int threads{0};
-  std::string sampling{"lhs"};
-  std::string report_dir;
-  std::string junit_path;
-  std::optional<std::size_t> replay;
-  std::size_t falsify{0};
-  std::string trajectory_path;
-  std::string rig_path;
-  bool no_write{false};
-  std::string command_line;
-  // Which flags were given (replay takes the others from the validation block).
-  bool given_plant{}, given_runs{}, given_seed{}, given_sampling{};
-};
 
 std::string Percent(double x) { return std::to_string(static_cast<int>(std::lround(100 * x))); }
 
@@ -180,6 +160,8 @@ int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec
   return broken.empty() ? 0 : 1;
 }
 
+}  // namespace
+
 int RunValidate(const ValidateArgs& args) {
   const model::Gains gains = model::ReadGains(args.gains_path);
   const validate::Spec spec = args.spec_path.empty() ? validate::DefaultSpec() : validate::ReadSpec(args.spec_path);
@@ -233,7 +215,6 @@ int RunValidate(const ValidateArgs& args) {
   return r.verdict.pass ? 0 : 1;
 }
 
-}  // namespace
 
 Command AddValidateCommand(CLI::App* app) {
   auto args = std::make_shared<ValidateArgs>();

@@ -1,0 +1,49 @@
+// The stage commands as functions, so that `pneumo pipeline` runs exactly what the individual
+// commands run: each takes its parsed arguments and returns the process exit code.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pneumo::apps {
+
+// pneumo synthesize: exit 0 when certified gains were written (for the full box or the largest
+// fraction of it that has gains), 1 when none exist.
+struct SynthesizeArgs {
+  std::string model_path, box_path, trajectory_path, output_path;
+  std::string domain{"paper"}, solver{"nlopt"}, objective{"accuracy"};
+  double u_max_V{10.0}, sample_time_s{0.004}, margin{0.10}, gap{0.05};
+  double pressure_margin_Pa{0.3e5};
+  int threads{2};
+  bool json{false};
+};
+
+int RunSynthesize(const SynthesizeArgs& args);
+
+// pneumo validate: exit 0 pass, 1 fail.
+struct ValidateArgs {
+  std::string gains_path;
+  std::string plant{"model"};
+  std::string box_path;
+  std::string spec_path;
+  std::size_t runs{1000};
+  std::uint64_t seed{1};
+  int threads{0};
+  std::string sampling{"lhs"};
+  std::string report_dir;
+  std::string junit_path;
+  std::optional<std::size_t> replay;
+  std::size_t falsify{0};
+  std::string trajectory_path;
+  std::string rig_path;
+  bool no_write{false};
+  std::string command_line;
+  // Which flags were given (replay takes the others from the validation block).
+  bool given_plant{}, given_runs{}, given_seed{}, given_sampling{};
+};
+
+int RunValidate(const ValidateArgs& args);
+
+}  // namespace pneumo::apps
