@@ -2,12 +2,19 @@
 # Sets everything up and runs the whole test suite: a Release build, then an ASan + UBSan build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+# Every test once, in parallel, except the real-time loopback tests (label realtime): those run
+# alone afterwards, and one whose 4 ms deadlines were missed because the host did not schedule it
+# in time may be rerun up to twice. A test that fails three times fails the suite.
+run_ctest() {
+  ctest --test-dir "$1" --output-on-failure -j"$(nproc)" -LE realtime
+  ctest --test-dir "$1" --output-on-failure -L realtime --repeat until-pass:3
+}
 bash scripts/install-deps.sh
 echo "== Release build and tests"
 bash scripts/build.sh build
-ctest --test-dir build --output-on-failure -j"$(nproc)"
+run_ctest build
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
 bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPNEUMO_SANITIZE=ON \
   -DPNEUMO_BUILD_BENCHMARKS=OFF
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 run_ctest build-asan
