@@ -43,3 +43,8 @@ endif()
 if(TARGET pneumo_runtime_tests)
   add_dependencies(pneumo_runtime_tests pneumo-run pneumo-rig)
 endif()
+
+# The identify CLI smoke tests run `pneumo identify`.
+if(TARGET pneumo_identify_tests)
+  add_dependencies(pneumo_identify_tests pneumo)
+endif()

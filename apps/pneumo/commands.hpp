@@ -14,8 +14,10 @@ struct Command {
 };
 
 Command AddSimulateCommand(CLI::App* app);
+Command AddIdentifyCommand(CLI::App* app);
 Command AddSynthesizeCommand(CLI::App* app);
 Command AddCheckGainsCommand(CLI::App* app);
 Command AddValidateCommand(CLI::App* app);
+Command AddPipelineCommand(CLI::App* app);
 
 }  // namespace pneumo::apps

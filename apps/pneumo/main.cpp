@@ -15,9 +15,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(PNEUMO_VERSION));
   const std::vector<pneumo::apps::Command> commands = {
       pneumo::apps::AddSimulateCommand(&app),
+      pneumo::apps::AddIdentifyCommand(&app),
       pneumo::apps::AddSynthesizeCommand(&app),
       pneumo::apps::AddCheckGainsCommand(&app),
       pneumo::apps::AddValidateCommand(&app),
+      pneumo::apps::AddPipelineCommand(&app),
   };
   try {
     app.parse(argc, argv);

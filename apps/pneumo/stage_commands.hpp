@@ -9,6 +9,24 @@
 
 namespace pneumo::apps {
 
+// pneumo identify: exit 0 when the fit converged and the model was written, 1 when it did not.
+struct IdentifyArgs {
+  std::vector<std::string> logs;
+  std::string initial_path;
+  std::vector<std::string> flows;
+  std::vector<std::string> validate_on;
+  bool free_dead_volumes{false};
+  std::string box_out;
+  std::string plot_dir;
+  bool json{false};
+  std::string output;
+  int flow_degree{0};
+  double segment_length_s{0.15};
+  int threads{2};
+};
+
+int RunIdentify(const IdentifyArgs& args);
+
 // pneumo synthesize: exit 0 when certified gains were written (for the full box or the largest
 // fraction of it that has gains), 1 when none exist.
 struct SynthesizeArgs {

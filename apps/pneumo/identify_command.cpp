@@ -1,0 +1,152 @@
+// pneumo identify: fit the model (eq. 1-4) to rig logs; writes pneumo.model/1 with fit and
+// provenance blocks, optionally a data-derived pneumo.box/1 and gnuplot plots.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "stage_commands.hpp"
+#include "pneumo/identify/identify.hpp"
+#include "pneumo/identify/report.hpp"
+#include "pneumo/model/flow_io.hpp"
+#include "pneumo/model/json_io.hpp"
+#include "pneumo/model/log_io.hpp"
+
+namespace pneumo::apps {
+namespace {
+
+
+std::vector<identify::NamedLog> ReadLogs(const std::vector<std::string>& paths) {
+  std::vector<identify::NamedLog> out;
+  for (const auto& path : paths)
+    out.push_back({path, model::ReadLog(path), identify::Sha256OfFile(path)});
+  return out;
+}
+
+void PrintFit(const char* title, const std::vector<identify::LogFit>& fits) {
+  if (fits.empty()) return;
+  std::printf("%s\n  %-40s %9s %9s %9s %8s %8s %8s\n", title, "log", "mass[kg]", "sd[kg]",
+              "prior", "p_P[%]", "p_N[%]", "y0.2s[%]");
+  for (const auto& f : fits)
+    std::printf("  %-40s %9.3f %9.3g %9.3g %8.2f %8.2f %8.2f\n", f.name.c_str(), f.mass_kg,
+                f.mass_std_kg, f.mass_prior_kg, f.p_P_fit_percent, f.p_N_fit_percent,
+                f.position_fit_percent);
+}
+
+}  // namespace
+
+int RunIdentify(const IdentifyArgs& args) {
+  const model::Model initial = model::ReadModel(args.initial_path);
+  const auto logs = ReadLogs(args.logs);
+  const auto validation = ReadLogs(args.validate_on);
+  std::vector<identify::NamedFlow> flows;
+  for (const auto& path : args.flows) {
+    identify::NamedFlow f{path, model::ReadFlow(path), identify::FlowChamber::kBoth,
+                          identify::Sha256OfFile(path)};
+    f.chamber = identify::ChamberOfFlow(f.flow, path);
+    flows.push_back(std::move(f));
+  }
+  identify::IdentifyOptions options;
+  options.free_dead_volumes = args.free_dead_volumes;
+  options.flow_degree = args.flow_degree;
+  options.segment_length_s = args.segment_length_s;
+  options.num_threads = args.threads;
+  identify::IdentifyResult result = identify::Identify(logs, initial, flows, options, validation);
+  result.model.provenance["inputs"].push_back(
+      {{"role", "initial"}, {"name", args.initial_path},
+       {"sha256", identify::Sha256OfFile(args.initial_path)}});
+  result.model.provenance["command"] = "pneumo identify";
+
+  const bool fitted = result.status == identify::IdentifyStatus::kConverged ||
+                      result.status == identify::IdentifyStatus::kNotConverged ||
+                      result.status == identify::IdentifyStatus::kRankDeficient;
+  if (result.ok()) {
+    model::WriteModel(args.output, result.model);
+    if (!args.box_out.empty()) model::WriteBox(args.box_out, result.box);
+  }
+  std::vector<std::string> plots;
+  if (fitted && !args.plot_dir.empty())
+    plots = identify::WritePlots(result, logs, flows, options, args.plot_dir);
+
+  if (args.json) {
+    nlohmann::json j = identify::ResultToJson(result);
+    if (result.ok()) j["model"] = args.output;
+    if (result.ok() && !args.box_out.empty()) j["box_out"] = args.box_out;
+    j["plots"] = plots;
+    std::cout << j.dump() << "\n";
+  } else if (fitted) {
+    const auto& m = result.model;
+    std::printf("status: %s: %s\n", identify::ToString(result.status), result.message.c_str());
+    std::printf("flow degree %d (CV RMS by degree:", result.flow_degree);
+    for (std::size_t d = 0; d < result.degree_cv_rms.size(); ++d)
+      if (std::isfinite(result.degree_cv_rms[d])) std::printf(" %zu: %.4g", d + 1, result.degree_cv_rms[d]);
+    std::printf(")\n");
+    std::printf("solver: %d iterations, cost %.6g -> %.6g, %.2f s\n", result.iterations,
+                result.initial_cost, result.final_cost, result.solve_time_s);
+    for (const auto& p : result.parameters) {
+      if (p.name.find("_z") != std::string::npos) continue;  // flow coefficients: see the file
+      std::printf("  %-44s %12.6g  sd %.3g\n", p.name.c_str(), p.value, p.std_dev);
+    }
+    std::printf("model: k %.4f, b %.4g N s/m, F_dry %.4g N, V0 %.3g / %.3g m^3, mass %.4g kg\n",
+                m.gas.polytropic_k, m.mechanics.viscous_N_s_per_m, m.mechanics.dry_friction_N,
+                m.geometry.dead_volume_P_m3, m.geometry.dead_volume_N_m3, m.mechanics.mass_kg);
+    PrintFit("fit:", result.logs);
+    PrintFit("validation (held out; mass by equation error):", result.validation);
+    for (const auto& c : result.correlations)
+      std::printf("  correlation %s ~ %s: %.3f\n", c.a.c_str(), c.b.c_str(), c.rho);
+    const auto& b = result.box;
+    std::printf("box: mass %.3f viscous %.3f dry %.3f phi %.3f psi %.3f (relative)\n", b.mass_rel,
+                b.viscous_rel, b.dry_friction_rel, b.phi_rel, b.psi_rel);
+    if (result.ok()) std::printf("wrote %s%s%s\n", args.output.c_str(),
+                                 args.box_out.empty() ? "" : " and ", args.box_out.c_str());
+    for (const auto& p : plots) std::printf("plot %s\n", p.c_str());
+  }
+  if (!result.ok()) {
+    std::cerr << "pneumo identify: " << identify::ToString(result.status) << ": " << result.message
+              << (fitted ? " (no model written)" : "") << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+
+Command AddIdentifyCommand(CLI::App* app) {
+  auto args = std::make_shared<IdentifyArgs>();
+  CLI::App* cmd = app->add_subcommand(
+      "identify",
+      "Fit the actuator model (eq. 1-4) to rig logs: equation error, then multiple-shooting\n"
+      "output error in Ceres. Exits 1 when the fit fails (no excitation, not converged, rank\n"
+      "deficient). Example:\n  pneumo identify data/logs/tracking_17kg.csv data/logs/tracking_27kg.csv "
+      "--initial data/nominal_model.json -o model.json");
+  cmd->add_option("logs", args->logs, "pneumo.log/1 files (one mass each)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--initial", args->initial_path,
+                  "pneumo.model/1: geometry, r, T, supply/exhaust taken as measured; the rest "
+                  "are first guesses")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--flow", args->flows, "pneumo.flow/1 flow-bench files (metadata 'valve: P|N')")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--validate-on", args->validate_on, "held-out pneumo.log/1 files")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--free-dead-volumes", args->free_dead_volumes, "estimate the dead volumes too");
+  cmd->add_option("--box-out", args->box_out, "write a data-derived pneumo.box/1");
+  cmd->add_option("--plot", args->plot_dir, "write PNG plots (gnuplot) into this directory");
+  cmd->add_flag("--json", args->json, "print the result as one JSON object");
+  cmd->add_option("--flow-degree", args->flow_degree,
+                  "degree of the flow polynomials (default 0: chosen by cross-validation)")
+      ->check(CLI::Range(0, 5));
+  cmd->add_option("--segment-length", args->segment_length_s, "multiple-shooting segment [s]")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", args->threads, "solver threads")->check(CLI::Range(1, 64));
+  cmd->add_option("-o,--output", args->output, "the identified pneumo.model/1")->required();
+  return {cmd, [args] { return RunIdentify(*args); }};
+}
+
+}  // namespace pneumo::apps

@@ -1,0 +1,167 @@
+// Identification of the actuator model (eq. 1-4 of the paper, `pneumo.model/1`) from rig logs.
+//
+// What is estimated, shared by all logs: the flow polynomials phi, psi_pos, psi_neg of eq. 2 for
+// each chamber (one degree for all six, chosen from the data), the polytropic k in [1, 1.4],
+// viscous b and Coulomb dry friction, optionally the dead volumes. Per log: the moving mass, with
+// the log's `mass_kg` as a weak prior (default relative sd 0.5: a wrong prior barely moves it).
+// Taken as measured from the initial model: areas, stroke, r, T, supply/exhaust pressures and
+// F_ext; its other values are only first guesses.
+//
+// How (see identify/src for details):
+//  1. Signals: local-polynomial (Savitzky-Golay) smoothing and derivatives on the logs' times.
+//     The log's `v` column is used only when it is not a lagged (filtered) derivative of `y`.
+//  2. Equation error: the pressure equations are linear in the flow coefficients (and V0/k) for a
+//     fixed k, so k is found by a 1-D search on [1, 1.4] around a linear LS; the mechanics are a
+//     linear LS for masses, b and F_dry on sliding samples. The flow degree is the smallest in
+//     [1, max_flow_degree] whose blocked cross-validated simulation RMS is within
+//     `degree_tolerance` of the best degree's: each fold's equation-error flows drive the
+//     pressure equations (the log's u, y, v) over the whole log, scored on that fold's samples.
+//  3. Output error in Ceres: multiple shooting over segments of about `segment_length_s`; eq. 1-4
+//     integrated by RK4 inside the residual (autodiff), continuity residuals between segments,
+//     a Huber loss on every sample, bounds, psi >= 0 and dq/dp <= 0 penalties on a pressure grid
+//     over the visited range, flow-bench residuals when given. Friction is handled without
+//     smoothing: a sample interval where the velocity keeps one sign with |v| above
+//     `sliding_velocity_fraction` of the 95th percentile of |v| is "sliding" and gets the full
+//     4-state model with F_f = F_dry sgn(v); the other intervals (stuck, reversing, creeping,
+//     at an end stop) get the pressure equations only, driven by the measured y and v. So the
+//     fit sees exactly the model's Coulomb law where it is defined and no friction guess near v=0.
+//  4. Statistics: ceres::Covariance of the shared parameters (scaled by the residual variance),
+//     an eigen-analysis of the Schur-reduced information for poorly identifiable directions,
+//     per-log fit figures, a data-derived uncertainty box.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pneumo/model/box.hpp"
+#include "pneumo/model/flow_io.hpp"
+#include "pneumo/model/log_io.hpp"
+#include "pneumo/model/params.hpp"
+
+namespace pneumo::identify {
+
+// A log and the name used in messages and reports (usually its path).
+struct NamedLog {
+  std::string name;
+  model::RigLog log;
+  std::string sha256;  // of the file, for provenance (empty: not recorded)
+};
+
+enum class FlowChamber { kP, kN, kBoth };
+
+// Flow-bench data (`pneumo.flow/1`); its u column is the valve's own input w.
+struct NamedFlow {
+  std::string name;
+  model::FlowMeasurements flow;
+  FlowChamber chamber{FlowChamber::kBoth};
+  std::string sha256;
+};
+
+// Which chamber a flow file describes, from its `valve` or `chamber` metadata (P or N);
+// kBoth when it says nothing (the paper's two servodistributors are the same). Throws
+// std::invalid_argument naming the file for any other value.
+FlowChamber ChamberOfFlow(const model::FlowMeasurements& flow, const std::string& name);
+
+struct IdentifyOptions {
+  int flow_degree{0};             // 0: choose from the data in [1, max_flow_degree]
+  int max_flow_degree{5};
+  double degree_tolerance{0.002};  // relative excess of CV RMS over the best that is accepted
+  int cv_folds{5};                // contiguous blocks of every log
+  bool free_dead_volumes{false};
+  double segment_length_s{0.15};  // multiple-shooting segment length
+  // Largest RK4 step inside the residuals and simulations; shorter where the start model's
+  // local rates need it (h lambda <= 1).
+  double integration_step_s{4.0e-3};
+  double huber_threshold{2.5};        // in units of each channel's residual scale
+  double mass_prior_rel{0.5};         // relative sd of the mass prior
+  double sliding_velocity_fraction{0.1};
+  double flow_bench_rel_sigma{0.01};  // bench accuracy, relative to the file's largest |qm|
+  int max_iterations{60};
+  double function_tolerance{1e-7};  // Ceres: stop when |d cost| / cost falls below this
+  int num_threads{2};
+  bool compute_covariance{true};
+  double prediction_horizon_s{0.2};
+  double correlation_threshold{0.95};
+  std::size_t max_correlations{20};
+};
+
+enum class IdentifyStatus {
+  kConverged,
+  kNotConverged,            // the solver stopped without meeting its tolerances
+  kRankDeficient,           // fitted, but some parameter directions are not determined
+  kInsufficientExcitation,  // a log with constant u or no motion
+  kInvalidInput,            // inconsistent inputs (no logs, wrong supply pressure, too short ...)
+};
+const char* ToString(IdentifyStatus status);
+
+// Fit figures of one log: NRMSE fit % = 100 (1 - |x_model - x| / |x - mean x|).
+struct LogFit {
+  std::string name;
+  std::size_t samples{};
+  double mass_kg{};          // identified (held-out logs: equation-error estimate, b, F fixed)
+  double mass_std_kg{};      // NaN when not available
+  double mass_prior_kg{};
+  double p_P_fit_percent{};  // pressure equations driven by the log's u, y, v
+  double p_N_fit_percent{};
+  double position_fit_percent{};  // prediction_horizon_s ahead, from the measured state
+};
+
+struct ParameterEstimate {
+  std::string name;  // SI unless the name says otherwise; flow coefficients in the z basis
+  double value{};
+  double std_dev{};  // NaN when not available
+};
+
+struct Correlation {
+  std::string a, b;
+  double rho{};
+};
+
+// A direction of the shared parameters (scaled so that each has unit information) along which
+// the data carry little information: relative eigenvalue and the largest components.
+struct WeakDirection {
+  double relative_eigenvalue{};
+  std::vector<std::pair<std::string, double>> components;
+};
+
+struct IdentifyResult {
+  IdentifyStatus status{IdentifyStatus::kInvalidInput};
+  std::string message;
+  model::Model model;  // the identified model, with `fit` and `provenance` filled
+  model::UncertaintyBox box;  // data-derived
+  int flow_degree{};
+  std::vector<double> degree_cv_rms;  // index d - 1 for degree d: CV simulated-pressure RMS [Pa]
+  std::vector<LogFit> logs;
+  std::vector<LogFit> validation;
+  std::vector<ParameterEstimate> parameters;
+  std::vector<Correlation> correlations;
+  std::vector<WeakDirection> weak_directions;
+  double condition_number{};  // of the scaled reduced information
+  int iterations{};
+  double initial_cost{}, final_cost{};
+  double solve_time_s{};
+  bool ok() const { return status == IdentifyStatus::kConverged; }
+};
+
+// Never throws for bad data: non-convergence, rank deficiency and lack of excitation are
+// results. Throws std::invalid_argument only for broken option preconditions.
+IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& initial,
+                        const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
+                        const std::vector<NamedLog>& validation_logs = {});
+
+// The fit figures of `model` on a log. `mass_kg`: the log's mass; nullopt estimates it from the
+// log by equation error with the model's flows, b and F_dry fixed.
+LogFit EvaluateFit(const model::Model& model, const NamedLog& log,
+                   std::optional<double> mass_kg, const IdentifyOptions& options);
+
+// Time series for plots: measured pressures and the pressure equations driven by u, y, v.
+struct PressureTrace {
+  std::vector<double> t_s, p_P_Pa, p_N_Pa, p_P_model_Pa, p_N_model_Pa;
+};
+PressureTrace SimulatePressures(const model::Model& model, const model::RigLog& log,
+                                const IdentifyOptions& options);
+
+}  // namespace pneumo::identify

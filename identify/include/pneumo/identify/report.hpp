@@ -1,0 +1,32 @@
+// Outputs of `pneumo identify` besides the model: SHA-256 for provenance, the report as JSON,
+// gnuplot plots.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pneumo/identify/identify.hpp"
+
+namespace pneumo::identify {
+
+// SHA-256 (FIPS 180-4) of bytes, as 64 lowercase hex digits.
+std::string Sha256Hex(std::string_view data);
+// Of a file's bytes; throws std::runtime_error naming the file when it cannot be read.
+std::string Sha256OfFile(const std::string& path);
+
+// The whole result as one JSON object (status, message, fit block, box).
+nlohmann::json ResultToJson(const IdentifyResult& result);
+
+// Writes PNG plots into `directory` (created if needed) with gnuplot: measured vs model pressures
+// and the residuals over time for each log, and the flow characteristics with bench data.
+// Returns the written files. Throws std::runtime_error when the directory cannot be written or
+// gnuplot fails (the message says which).
+std::vector<std::string> WritePlots(const IdentifyResult& result,
+                                    const std::vector<NamedLog>& logs,
+                                    const std::vector<NamedFlow>& flows,
+                                    const IdentifyOptions& options, const std::string& directory);
+
+}  // namespace pneumo::identify

@@ -1,0 +1,339 @@
+// Identify(): equation error, output error, statistics, fit figures, box, the fit block.
+#include "pneumo/identify/identify.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <sstream>
+
+#include "dataset.hpp"
+#include "equation_error.hpp"
+#include "output_error.hpp"
+#include "pneumo/identify/report.hpp"
+#include "pneumo/model/errors.hpp"
+#include "signals.hpp"
+#include "simulate.hpp"
+#include "uncertainty.hpp"
+
+namespace pneumo::identify {
+namespace {
+
+using detail::PreparedLog;
+
+std::vector<double> priors_of(const std::vector<PreparedLog>& logs) {
+  std::vector<double> out;
+  for (const auto& l : logs) out.push_back(l.mass_prior_kg);
+  return out;
+}
+
+std::vector<detail::BenchData> BenchOf(const std::vector<NamedFlow>& flows,
+                                       const model::Model& initial, const IdentifyOptions& options,
+                                       std::string* problem) {
+  std::vector<detail::BenchData> out;
+  for (const auto& f : flows) {
+    if (f.flow.size() == 0) {
+      *problem = "flow file '" + f.name + "': no measurements";
+      return {};
+    }
+    if (f.flow.supply_pressure_Pa &&
+        std::abs(*f.flow.supply_pressure_Pa / initial.supply_pressure_Pa - 1.0) > 0.02) {
+      std::ostringstream s;
+      s << "flow file '" << f.name << "': supply_pressure_Pa " << *f.flow.supply_pressure_Pa
+        << " differs from the initial model's " << initial.supply_pressure_Pa;
+      *problem = s.str();
+      return {};
+    }
+    double qmax = 0.0;
+    for (double q : f.flow.qm_kg_per_s) qmax = std::max(qmax, std::abs(q));
+    for (int c = 0; c < 2; ++c) {
+      if (f.chamber == FlowChamber::kP && c == 1) continue;
+      if (f.chamber == FlowChamber::kN && c == 0) continue;
+      detail::BenchData b;
+      b.chamber = c;
+      b.w_V = f.flow.u_V, b.p_Pa = f.flow.p_Pa, b.qm_kg_per_s = f.flow.qm_kg_per_s;
+      b.sigma_kg_per_s = std::max(options.flow_bench_rel_sigma * qmax, 1e-12);
+      out.push_back(std::move(b));
+    }
+  }
+  return out;
+}
+
+std::string InitialProblem(const model::Model& m) {
+  const auto& g = m.geometry;
+  if (!(g.area_P_m2 > 0.0 && g.area_N_m2 > 0.0 && g.stroke_m > 0.0))
+    return "initial model: areas and stroke must be positive";
+  if (!(g.dead_volume_P_m3 > 0.0 && g.dead_volume_N_m3 > 0.0))
+    return "initial model: dead volumes must be positive";
+  if (!(m.supply_pressure_Pa > m.exhaust_pressure_Pa && m.exhaust_pressure_Pa > 0.0))
+    return "initial model: supply pressure must exceed a positive exhaust pressure";
+  if (!(m.gas.r_J_per_kg_K > 0.0 && m.gas.temperature_K > 0.0))
+    return "initial model: r and T must be positive";
+  return {};
+}
+
+}  // namespace
+
+const char* ToString(IdentifyStatus status) {
+  switch (status) {
+    case IdentifyStatus::kConverged: return "converged";
+    case IdentifyStatus::kNotConverged: return "not_converged";
+    case IdentifyStatus::kRankDeficient: return "rank_deficient";
+    case IdentifyStatus::kInsufficientExcitation: return "insufficient_excitation";
+    case IdentifyStatus::kInvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+FlowChamber ChamberOfFlow(const model::FlowMeasurements& flow, const std::string& name) {
+  for (const auto& [key, value] : flow.metadata) {
+    if (key != "valve" && key != "chamber") continue;
+    if (value == "P") return FlowChamber::kP;
+    if (value == "N") return FlowChamber::kN;
+    throw std::invalid_argument(name + ": metadata '" + key + ": " + value +
+                                "': expected P or N");
+  }
+  return FlowChamber::kBoth;
+}
+
+LogFit EvaluateFit(const model::Model& m, const NamedLog& log, std::optional<double> mass_kg,
+                   const IdentifyOptions& options) {
+  const PreparedLog p = detail::Prepare(log, m, options);
+  LogFit fit;
+  fit.name = log.name;
+  fit.samples = p.n;
+  fit.mass_prior_kg = p.mass_prior_kg;
+  fit.mass_std_kg = std::nan("");
+  if (p.n < 50) {
+    fit.p_P_fit_percent = fit.p_N_fit_percent = fit.position_fit_percent = std::nan("");
+    return fit;
+  }
+  fit.mass_kg = mass_kg ? *mass_kg : detail::EquationErrorMass(p, m);
+  if (!(fit.mass_kg > 0.0)) fit.mass_kg = p.mass_prior_kg;
+  std::vector<double> pP, pN;
+  detail::SimulateDrivenPressures(m, p, options.integration_step_s, &pP, &pN);
+  fit.p_P_fit_percent = detail::FitPercent(log.log.p_P_Pa, pP);
+  fit.p_N_fit_percent = detail::FitPercent(log.log.p_N_Pa, pN);
+  fit.position_fit_percent = detail::PositionPredictionFit(
+      m, fit.mass_kg, p, options.prediction_horizon_s, options.integration_step_s);
+  return fit;
+}
+
+PressureTrace SimulatePressures(const model::Model& m, const model::RigLog& log,
+                                const IdentifyOptions& options) {
+  const NamedLog named{"log", log, ""};
+  const PreparedLog p = detail::Prepare(named, m, options);
+  PressureTrace trace;
+  trace.t_s = log.t_s, trace.p_P_Pa = log.p_P_Pa, trace.p_N_Pa = log.p_N_Pa;
+  if (p.n < 2) return trace;
+  detail::SimulateDrivenPressures(m, p, options.integration_step_s, &trace.p_P_model_Pa,
+                                  &trace.p_N_model_Pa);
+  return trace;
+}
+
+IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& initial,
+                        const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
+                        const std::vector<NamedLog>& validation_logs) {
+  PNEUMO_THROW_UNLESS(options.flow_degree >= 0 && options.flow_degree <= 5,
+                      "IdentifyOptions: flow_degree in 0..5");
+  PNEUMO_THROW_UNLESS(options.max_flow_degree >= 1 && options.max_flow_degree <= 5,
+                      "IdentifyOptions: max_flow_degree in 1..5");
+  PNEUMO_THROW_UNLESS(options.segment_length_s > 0.0 && options.integration_step_s > 0.0 &&
+                          options.prediction_horizon_s > 0.0 && options.mass_prior_rel > 0.0 &&
+                          options.huber_threshold > 0.0 &&
+                          options.function_tolerance > 0.0,
+                      "IdentifyOptions: lengths, steps and scales must be positive");
+  IdentifyResult result;
+  result.model = initial;
+  auto fail = [&](IdentifyStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    result.model.fit = {{"status", ToString(status)}, {"message", result.message}};
+    return result;
+  };
+  if (logs.empty()) return fail(IdentifyStatus::kInvalidInput, "no logs to identify from");
+  if (const std::string problem = InitialProblem(initial); !problem.empty())
+    return fail(IdentifyStatus::kInvalidInput, problem);
+
+  std::vector<PreparedLog> prepared;
+  prepared.reserve(logs.size());
+  double u_max = 0.0;
+  for (const auto& log : logs) {
+    prepared.push_back(detail::Prepare(log, initial, options));
+    if (const auto problem = detail::CheckLog(prepared.back(), initial, /*need_motion=*/true))
+      return fail(problem->excitation ? IdentifyStatus::kInsufficientExcitation
+                                      : IdentifyStatus::kInvalidInput,
+                  problem->message);
+    for (double u : log.log.u_V) u_max = std::max(u_max, std::abs(u));
+  }
+  bool has_negative = false, has_positive = false;
+  for (const auto& log : logs)
+    for (double u : log.log.u_V) has_negative |= u < 0.0, has_positive |= u > 0.0;
+  std::string bench_problem;
+  const auto bench = BenchOf(flows, initial, options, &bench_problem);
+  if (!bench_problem.empty()) return fail(IdentifyStatus::kInvalidInput, bench_problem);
+
+  // 1. Equation error and the flow degree.
+  const detail::EquationErrorResult ee =
+      detail::FitEquationError(prepared, bench, initial, u_max, options);
+  result.degree_cv_rms = ee.cv_rms;
+  result.flow_degree = ee.degree;
+  if (!ee.ok) return fail(IdentifyStatus::kRankDeficient, ee.message);
+  const detail::Scaling scaling = detail::MakeScaling(initial, u_max, ee.degree);
+  if (std::getenv("PNEUMO_IDENTIFY_VERBOSE") != nullptr) {
+    std::fprintf(stderr, "equation error: degree %d k %.5f rms %.4g b %.5g F %.5g V0 %.4g %.4g\n",
+                 ee.degree, ee.parameters.k, ee.rms, detail::ViscousOf(scaling, ee.parameters),
+                 detail::DryFrictionOf(scaling, ee.parameters), ee.parameters.dead_volume[0],
+                 ee.parameters.dead_volume[1]);
+    for (std::size_t l = 0; l < prepared.size(); ++l)
+      std::fprintf(stderr, "  log %zu: mass %.5g, %zu of %zu intervals sliding, v from %s (lag %.3g s)\n", l,
+                   ee.parameters.mass[l] * prepared[l].mass_prior_kg, prepared[l].sliding_intervals,
+                   prepared[l].n - 1, prepared[l].measured_velocity_used ? "log" : "y", prepared[l].velocity_lag_s);
+    const model::Model em = detail::ModelOf(initial, scaling, ee.parameters, priors_of(prepared));
+    for (int c = 0; c < 2; ++c) {
+      const auto& f = c == 0 ? em.flow.P : em.flow.N;
+      std::fprintf(stderr, "  flow %c phi:", c == 0 ? 'P' : 'N');
+      for (double v : f.phi_kg_per_s) std::fprintf(stderr, " %.5g", v);
+      std::fprintf(stderr, "\n   psi+:");
+      for (double v : f.psi_pos_kg_per_s_V) std::fprintf(stderr, " %.5g", v);
+      std::fprintf(stderr, "\n   psi-:");
+      for (double v : f.psi_neg_kg_per_s_V) std::fprintf(stderr, " %.5g", v);
+      std::fprintf(stderr, "\n");
+    }
+  }
+
+  // 2. Output error.
+  detail::OutputErrorFit fit(prepared, bench, initial, scaling, ee.parameters, options);
+  const detail::SolveReport report = fit.Solve();
+  result.iterations = report.iterations;
+  result.initial_cost = report.initial_cost;
+  result.final_cost = report.final_cost;
+  result.solve_time_s = report.time_s;
+  const detail::Parameters& P = fit.parameters();
+  std::vector<double> priors;
+  std::vector<std::string> log_names;
+  for (const auto& p : prepared) priors.push_back(p.mass_prior_kg), log_names.push_back(p.name);
+  result.model = detail::ModelOf(initial, scaling, P, priors);
+
+  // 3. Statistics.
+  const detail::Statistics st = fit.ComputeStatistics();
+  result.condition_number = st.condition_number;
+  const auto names = detail::ParameterNames(ee.degree, options.free_dead_volumes, log_names);
+  std::vector<double> values{P.k};
+  std::vector<double> to_si{1.0};
+  const int n = ee.degree + 1;
+  for (int c = 0; c < 2; ++c)
+    for (int part = 0; part < 3; ++part)
+      for (int j = 0; j < n; ++j) {
+        values.push_back(P.flow[c][part * n + j] * scaling.part_scale(part));
+        to_si.push_back(scaling.part_scale(part));
+      }
+  const auto& g = initial.geometry;
+  if (options.free_dead_volumes) {
+    values.push_back(result.model.geometry.dead_volume_P_m3);
+    to_si.push_back(g.area_P_m2 * g.stroke_m);
+    values.push_back(result.model.geometry.dead_volume_N_m3);
+    to_si.push_back(g.area_N_m2 * g.stroke_m);
+  }
+  values.push_back(result.model.mechanics.viscous_N_s_per_m);
+  to_si.push_back(scaling.force_scale_N / scaling.velocity_scale_m_s);
+  values.push_back(result.model.mechanics.dry_friction_N);
+  to_si.push_back(scaling.force_scale_N);
+  for (std::size_t l = 0; l < prepared.size(); ++l) {
+    values.push_back(P.mass[l] * priors[l]);
+    to_si.push_back(priors[l]);
+  }
+  PNEUMO_CHECK(values.size() == names.size() && st.std_dev.size() == names.size());
+  for (std::size_t i = 0; i < names.size(); ++i)
+    result.parameters.push_back({names[i], values[i], st.std_dev[i] * to_si[i]});
+  if (st.covariance_ok) {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      for (std::size_t j = i + 1; j < names.size(); ++j) {
+        const double rho = st.correlation(Eigen::Index(i), Eigen::Index(j));
+        if (std::abs(rho) >= options.correlation_threshold)
+          result.correlations.push_back({names[i], names[j], rho});
+      }
+    std::sort(result.correlations.begin(), result.correlations.end(),
+              [](const Correlation& a, const Correlation& b) { return std::abs(a.rho) > std::abs(b.rho); });
+    if (result.correlations.size() > options.max_correlations)
+      result.correlations.resize(options.max_correlations);
+  }
+  for (const auto& [lambda, dir] : st.weak) {
+    WeakDirection w;
+    w.relative_eigenvalue = lambda;
+    std::vector<std::pair<std::string, double>> comp;
+    for (Eigen::Index i = 0; i < dir.size(); ++i)
+      if (std::abs(dir(i)) >= 0.2) comp.emplace_back(names[std::size_t(i)], dir(i));
+    std::sort(comp.begin(), comp.end(),
+              [](const auto& a, const auto& b) { return std::abs(a.second) > std::abs(b.second); });
+    if (comp.size() > 6) comp.resize(6);
+    w.components = std::move(comp);
+    result.weak_directions.push_back(std::move(w));
+  }
+
+  // 4. Fit figures, the box.
+  std::vector<double> masses, mass_std;
+  const std::size_t first_mass = names.size() - prepared.size();
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    LogFit f = EvaluateFit(result.model, logs[l], values[first_mass + l], options);
+    f.mass_std_kg = result.parameters[first_mass + l].std_dev;
+    masses.push_back(f.mass_kg);
+    mass_std.push_back(f.mass_std_kg);
+    result.logs.push_back(std::move(f));
+  }
+  for (const auto& v : validation_logs)
+    result.validation.push_back(EvaluateFit(result.model, v, std::nullopt, options));
+  const std::size_t ib = names.size() - prepared.size() - 2;
+  result.box = detail::DeriveBox(result.model, prepared, bench, masses, mass_std,
+                                 result.parameters[ib].std_dev, result.parameters[ib + 1].std_dev,
+                                 ee, u_max);
+
+  // 5. Status.
+  std::ostringstream msg;
+  if (!report.converged) {
+    result.status = IdentifyStatus::kNotConverged;
+    msg << "the output-error fit did not converge: " << report.message;
+  } else if (!st.covariance_ok && options.compute_covariance) {
+    result.status = IdentifyStatus::kRankDeficient;
+    msg << st.message << ";";
+    if (!has_negative) msg << " u is never negative (psi_neg of P and psi_pos of N are not excited);";
+    if (!has_positive) msg << " u is never positive (psi_pos of P and psi_neg of N are not excited);";
+    msg << " poorly identifiable directions:";
+    for (const auto& w : result.weak_directions) {
+      msg << " [";
+      for (std::size_t i = 0; i < w.components.size(); ++i)
+        msg << (i ? ", " : "") << w.components[i].first;
+      msg << "]";
+    }
+  } else {
+    result.status = IdentifyStatus::kConverged;
+    msg << "converged in " << report.iterations << " iterations (" << fit.segment_count()
+        << " segments, flow degree " << ee.degree << ")";
+  }
+  result.message = msg.str();
+  result.model.fit = ResultToJson(result).at("fit");
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const auto& l : logs) inputs.push_back({{"role", "log"}, {"name", l.name}, {"sha256", l.sha256}});
+  for (const auto& f : flows) inputs.push_back({{"role", "flow"}, {"name", f.name}, {"sha256", f.sha256}});
+  for (const auto& v : validation_logs)
+    inputs.push_back({{"role", "validation"}, {"name", v.name}, {"sha256", v.sha256}});
+  result.model.provenance = {
+      {"tool", "pneumo identify"},
+      {"version", PNEUMO_VERSION},
+      {"inputs", inputs},
+      {"options",
+       {{"flow_degree", options.flow_degree}, {"max_flow_degree", options.max_flow_degree},
+        {"degree_tolerance", options.degree_tolerance}, {"cv_folds", options.cv_folds},
+        {"free_dead_volumes", options.free_dead_volumes},
+        {"segment_length_s", options.segment_length_s},
+        {"integration_step_s", options.integration_step_s},
+        {"huber_threshold", options.huber_threshold}, {"mass_prior_rel", options.mass_prior_rel},
+        {"sliding_velocity_fraction", options.sliding_velocity_fraction},
+        {"flow_bench_rel_sigma", options.flow_bench_rel_sigma},
+        {"max_iterations", options.max_iterations},
+        {"function_tolerance", options.function_tolerance},
+        {"prediction_horizon_s", options.prediction_horizon_s}}}};
+  return result;
+}
+
+}  // namespace pneumo::identify

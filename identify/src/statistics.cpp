@@ -1,0 +1,105 @@
+// Parameter statistics of the output-error fit: ceres::Covariance for the standard deviations,
+// and the Schur-reduced information of the shared parameters (segment states eliminated) for the
+// condition number and the poorly identifiable directions.
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Sparse>
+
+#include "output_error_impl.hpp"
+
+namespace pneumo::identify::detail {
+namespace {
+
+// Directions with a relative eigenvalue below this carry (numerically) no information.
+constexpr double kWeakEigenvalue = 1e-10;
+
+}  // namespace
+
+Statistics OutputErrorFit::ComputeStatistics() const {
+  Impl& im = *impl_;
+  Statistics st;
+  const std::vector<double*> shared = im.SharedBlocks();
+  const std::vector<int> sizes = im.SharedSizes();
+  int ng = 0;
+  for (int s : sizes) ng += s;
+
+  // Reduced information S = H_gg - H_gs H_ss^-1 H_sg from the Jacobian at the solution.
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = shared;
+  for (auto& x : im.states) eo.parameter_blocks.push_back(x.data());
+  eo.num_threads = std::max(1, im.options.num_threads);
+  double cost = 0.0;
+  ceres::CRSMatrix crs;
+  im.problem.Evaluate(eo, &cost, nullptr, nullptr, &crs);
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(crs.values.size());
+  for (int r = 0; r < crs.num_rows; ++r)
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k)
+      triplets.emplace_back(r, crs.cols[k], crs.values[k]);
+  Eigen::SparseMatrix<double> J(crs.num_rows, crs.num_cols);
+  J.setFromTriplets(triplets.begin(), triplets.end());
+  const int ns = crs.num_cols - ng;
+  const Eigen::SparseMatrix<double> H = (J.transpose() * J).pruned();
+  Eigen::MatrixXd S = Eigen::MatrixXd(H.topLeftCorner(ng, ng));
+  if (ns > 0) {
+    const Eigen::SparseMatrix<double> Hss = H.bottomRightCorner(ns, ns);
+    const Eigen::MatrixXd Hsg = Eigen::MatrixXd(H.bottomLeftCorner(ns, ng));
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(Hss);
+    if (ldlt.info() == Eigen::Success) S -= Hsg.transpose() * ldlt.solve(Hsg);
+  }
+  const int m = crs.num_rows;
+  const int n_total = crs.num_cols;
+  st.variance_factor = m > n_total ? 2.0 * cost / double(m - n_total) : 1.0;
+
+  Eigen::VectorXd d = S.diagonal().cwiseMax(0.0).cwiseSqrt();
+  Eigen::VectorXd inv_d(ng);
+  for (int i = 0; i < ng; ++i) inv_d(i) = d(i) > 0.0 ? 1.0 / d(i) : 0.0;
+  const Eigen::MatrixXd Sn = inv_d.asDiagonal() * S * inv_d.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Sn);
+  const Eigen::VectorXd lambda = eig.eigenvalues();
+  const double lmax = std::max(lambda.maxCoeff(), std::numeric_limits<double>::min());
+  st.condition_number = lambda.minCoeff() > 0.0 ? lmax / lambda.minCoeff()
+                                                : std::numeric_limits<double>::infinity();
+  for (int i = 0; i < ng; ++i) {
+    if (d(i) == 0.0) {
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(ng);
+      e(i) = 1.0;
+      st.weak.emplace_back(0.0, e);
+    }
+  }
+  for (int i = 0; i < ng; ++i)
+    if (lambda(i) / lmax < kWeakEigenvalue) st.weak.emplace_back(lambda(i) / lmax, eig.eigenvectors().col(i));
+
+  st.std_dev.assign(ng, std::nan(""));
+  st.correlation = Eigen::MatrixXd::Constant(ng, ng, std::nan(""));
+  if (!im.options.compute_covariance) {
+    st.message = "covariance not computed (option)";
+    return st;
+  }
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::SPARSE_QR;
+  co.num_threads = std::max(1, im.options.num_threads);
+  ceres::Covariance covariance(co);
+  std::vector<const double*> cshared(shared.begin(), shared.end());
+  if (!st.weak.empty() || !covariance.Compute(cshared, &im.problem)) {
+    st.message = "the problem is rank deficient: ceres::Covariance could not invert the "
+                 "information of the shared parameters";
+    return st;
+  }
+  Eigen::MatrixXd C(ng, ng);
+  if (!covariance.GetCovarianceMatrix(cshared, C.data())) {
+    st.message = "ceres::Covariance: GetCovarianceMatrix failed";
+    return st;
+  }
+  C = 0.5 * (C + C.transpose()).eval();  // column- vs row-major makes no difference: symmetric
+  C *= st.variance_factor;
+  for (int i = 0; i < ng; ++i) st.std_dev[i] = std::sqrt(std::max(C(i, i), 0.0));
+  for (int i = 0; i < ng; ++i)
+    for (int j = 0; j < ng; ++j)
+      st.correlation(i, j) = C(i, j) / std::max(st.std_dev[i] * st.std_dev[j], 1e-300);
+  st.covariance_ok = true;
+  return st;
+}
+
+}  // namespace pneumo::identify::detail

@@ -1,0 +1,136 @@
+// `pneumo identify` as a user runs it: the written model reads back and carries its fit and
+// provenance; a bad log is exit 2 naming the file and line; data without excitation is a
+// non-zero exit with the reason and no model written.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "pneumo/identify/report.hpp"
+#include "pneumo/model/json_io.hpp"
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Output {
+  int exit_code;
+  std::string out;  // stdout and stderr together
+};
+
+Output RunCommand(const std::string& command) {
+  const std::string full = command + " 2>&1";
+  FILE* pipe = popen(full.c_str(), "r");
+  if (pipe == nullptr) return {-1, "popen failed"};
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe)) out += buffer.data();
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+const std::string kPneumo = PNEUMO_BINARY_DIR "/apps/pneumo";
+const std::string kData = PNEUMO_SOURCE_DIR "/data";
+
+std::filesystem::path TempDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  auto dir = std::filesystem::temp_directory_path() /
+             (std::string("pneumo_identify_cli_") + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(IdentifyCommand, WritesAModelThatReadsBackWithFitAndProvenance) {
+  const auto dir = TempDir();
+  const std::string log = kData + "/logs/tracking_17kg.csv";
+  const Output r = RunCommand(kPneumo + " identify " + log + " --initial " + kData +
+                              "/nominal_model.json --flow " + kData + "/flow_bench_P.csv " +
+                              kData + "/flow_bench_N.csv --box-out " + (dir / "box.json").string() +
+                              " -o " + (dir / "model.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("status: converged"));
+  EXPECT_THAT(r.out, HasSubstr("wrote " + (dir / "model.json").string()));
+
+  const pneumo::model::Model m = pneumo::model::ReadModel((dir / "model.json").string());
+  EXPECT_EQ(m.fit.at("status"), "converged");
+  EXPECT_GE(m.fit.at("flow_degree").get<int>(), 1);
+  ASSERT_EQ(m.fit.at("logs").size(), 1u);
+  EXPECT_GT(m.fit.at("logs")[0].at("p_P_fit_percent").get<double>(), 50.0);
+  EXPECT_TRUE(m.fit.at("parameters").contains("polytropic_k"));
+  EXPECT_EQ(m.provenance.at("tool"), "pneumo identify");
+  bool log_hash = false, initial_listed = false;
+  for (const auto& input : m.provenance.at("inputs")) {
+    if (input.at("name") == log) {
+      log_hash = true;
+      EXPECT_EQ(input.at("sha256"), pneumo::identify::Sha256OfFile(log));
+    }
+    initial_listed |= input.at("role") == "initial";
+  }
+  EXPECT_TRUE(log_hash) << m.provenance.dump();
+  EXPECT_TRUE(initial_listed) << m.provenance.dump();
+  EXPECT_TRUE(m.provenance.at("options").contains("segment_length_s"));
+  const pneumo::model::UncertaintyBox box = pneumo::model::ReadBox((dir / "box.json").string());
+  EXPECT_GT(box.mass_rel, 0.0);
+}
+
+TEST(IdentifyCommand, BadLogExitsTwoNamingFileAndLine) {
+  const auto dir = TempDir();
+  // The 17 kg log with a non-number in the u column of its third data row.
+  std::istringstream in(ReadText(kData + "/logs/tracking_17kg.csv"));
+  std::ofstream out(dir / "bad.csv");
+  std::string line;
+  int line_number = 0, data_rows = 0, bad_line = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line[0] != '#' && line[0] != 't' && ++data_rows == 3) {
+      const auto comma = line.find(',');
+      line = line.substr(0, comma) + ",oops" + line.substr(line.find(',', comma + 1));
+      bad_line = line_number;
+    }
+    out << line << "\n";
+  }
+  out.close();
+  ASSERT_GT(bad_line, 0);
+  const std::string bad = (dir / "bad.csv").string();
+  const Output r = RunCommand(kPneumo + " identify " + bad + " --initial " + kData +
+                              "/nominal_model.json -o " + (dir / "model.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  // file:line: column, what was expected
+  EXPECT_THAT(r.out, HasSubstr(bad + ":" + std::to_string(bad_line) + ": column 'u'"));
+  EXPECT_THAT(r.out, HasSubstr("found 'oops'"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "model.json"));
+}
+
+TEST(IdentifyCommand, LogWithoutExcitationExitsNonZeroWithTheReasonAndWritesNoModel) {
+  const auto dir = TempDir();
+  std::ofstream out(dir / "still.csv");
+  out << "# pneumo.log/1\n# mass_kg: 27\n# supply_pressure_Pa: 700000\n# sample_time_s: 0.004\n"
+      << "t[s],u[V],p_P[Pa],p_N[Pa],y[m]\n";
+  for (int i = 0; i < 400; ++i)
+    out << 0.004 * i << ",0," << 4.0e5 << "," << 4.2e5 << ",0.01\n";
+  out.close();
+  const Output r = RunCommand(kPneumo + " identify " + (dir / "still.csv").string() +
+                              " --initial " + kData + "/nominal_model.json -o " +
+                              (dir / "model.json").string());
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("insufficient_excitation"));
+  EXPECT_THAT(r.out, HasSubstr("still.csv': no excitation: u is constant"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "model.json"));
+}
+
+}  // namespace

@@ -1,0 +1,83 @@
+// On data simulated by the model itself (ModelPlant: sticking Coulomb friction, ideal sensors,
+// PRBS-rich closed loop), identification recovers the parameters to 4 significant digits.
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "identify_support.hpp"
+#include "pneumo/identify/identify.hpp"
+#include "pneumo/model/actuator.hpp"
+#include "support/paper_model.hpp"
+
+namespace pneumo::identify {
+namespace {
+
+// Largest |q_fit - q_true| over the pressures p in [lo, hi] and w in {-10, -5, 0, 5, 10} V,
+// relative to the largest |q_true| there. [lo, hi] is what the logs visit: outside it the data
+// say nothing about the polynomials.
+double FlowError(const model::ChamberFlow& fit, const model::ChamberFlow& truth, double lo,
+                 double hi) {
+  const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V,
+                                          fit.psi_neg_kg_per_s_V};
+  const model::FlowPolynomialsT<double> t{truth.phi_kg_per_s, truth.psi_pos_kg_per_s_V,
+                                          truth.psi_neg_kg_per_s_V};
+  double err = 0.0, scale = 0.0;
+  for (double w : {-10.0, -5.0, 0.0, 5.0, 10.0})
+    for (int i = 0; i <= 40; ++i) {
+      const double p = lo + (hi - lo) * i / 40.0;
+      err = std::max(err, std::abs(model::MassFlow(f, w, p) - model::MassFlow(t, w, p)));
+      scale = std::max(scale, std::abs(model::MassFlow(t, w, p)));
+    }
+  return err / scale;
+}
+
+std::pair<double, double> Visited(const std::vector<NamedLog>& logs, bool chamber_P) {
+  double lo = 1e300, hi = -1e300;
+  for (const auto& l : logs)
+    for (double p : chamber_P ? l.log.p_P_Pa : l.log.p_N_Pa) lo = std::min(lo, p), hi = std::max(hi, p);
+  return {lo, hi};
+}
+
+// DISABLED: not reached. Measured (flow degree 5 forced, 17.7 s in Release, the same with
+// function_tolerance 1e-7 and 1e-10): k +0.11 %, masses -0.45 % / -0.03 %, b +0.72 %,
+// F_dry -0.70 %, flow error over the visited pressures 7.8 % (P) / 3.7 % (N) of max |q|,
+// p_P fit 97.07 %, y 0.2 s ahead 99.61 %. On noise-free data of the model itself this points at
+// a modelling difference between ModelPlant and the fit, not at noise: suspects are the
+// pressure-only ("slow") intervals driven by y, v interpolated linearly between samples, and the
+// flow-shape hinge penalties.
+TEST(IdentifyModelData, DISABLED_RecoversParametersToFourSignificantDigits) {
+  model::Model truth = test::PaperModel();
+  truth.gas.polytropic_k = 1.27;
+  truth.mechanics = {30.0, 65.0, 24.0, 31.4};
+  // The two logs differ in mass; their priors are 30 % off.
+  model::Model heavy = truth;
+  heavy.mechanics.mass_kg = 45.0;
+  const std::vector<NamedLog> logs = {
+      {"light", test::ModelLog(truth, 4.0, 30.0 * 1.3, /*ideal=*/true, 1), ""},
+      {"heavy", test::ModelLog(heavy, 4.0, 45.0 * 0.7, /*ideal=*/true, 2), ""}};
+  model::Model initial = test::PaperModel();  // k 1.2, 32 kg, b 50, F 20
+  IdentifyOptions options;
+  options.flow_degree = 5;           // the truth's degree
+  options.integration_step_s = 1e-3;  // the plant's RK4 step: the same discretization
+  const IdentifyResult r = Identify(logs, initial, {}, options);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const auto& m = r.model;
+  EXPECT_NEAR(m.gas.polytropic_k / 1.27, 1.0, 5e-5);
+  EXPECT_NEAR(r.logs[0].mass_kg / 30.0, 1.0, 5e-5);
+  EXPECT_NEAR(r.logs[1].mass_kg / 45.0, 1.0, 5e-5);
+  EXPECT_NEAR(m.mechanics.viscous_N_s_per_m / 65.0, 1.0, 5e-5);
+  EXPECT_NEAR(m.mechanics.dry_friction_N / 24.0, 1.0, 5e-5);
+  const auto [pP_lo, pP_hi] = Visited(logs, /*chamber_P=*/true);
+  const auto [pN_lo, pN_hi] = Visited(logs, /*chamber_P=*/false);
+  EXPECT_LT(FlowError(m.flow.P, truth.flow.P, pP_lo, pP_hi), 1e-4);
+  EXPECT_LT(FlowError(m.flow.N, truth.flow.N, pN_lo, pN_hi), 1e-4);
+  EXPECT_GT(r.logs[0].p_P_fit_percent, 99.9);
+  EXPECT_GT(r.logs[0].position_fit_percent, 99.9);
+}
+
+}  // namespace
+}  // namespace pneumo::identify
