@@ -34,9 +34,11 @@ endforeach()
 # The end-to-end tests run the CLIs: build them first.
 if(TARGET pneumo_apps_tests)
   add_dependencies(pneumo_apps_tests pneumo)
-  if(TARGET pneumo-rig)
-    add_dependencies(pneumo_apps_tests pneumo-rig)
-  endif()
+  foreach(cli pneumo-rig pneumo-run)
+    if(TARGET ${cli})
+      add_dependencies(pneumo_apps_tests ${cli})
+    endif()
+  endforeach()
 endif()
 
 # The runtime's end-to-end tests run pneumo-rig serve and pneumo-run.

@@ -97,3 +97,23 @@ TEST(RigCommand, RecordsALogThatTheReaderAccepts) {
 }
 
 }  // namespace
+
+namespace {
+
+// The runtime's log is a pneumo.log/1 that the identification accepts and fits (issue 6).
+TEST(RuntimeLog, RoundTripsThroughIdentify) {
+  const std::string run = PNEUMO_BINARY_DIR "/apps/pneumo-run";
+  const auto dir = TempDir();
+  const std::string log = (dir / "bench.csv").string(), model = (dir / "model.json").string();
+  const Output r = RunCommand(run + " " + kData + "/gains_hand_tuned.json --bench sim --allow-unverified --log " + log);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const pneumo::model::RigLog read = pneumo::model::ReadLog(log);
+  EXPECT_EQ(read.size(), 1141u);
+  const Output id = RunCommand(kPneumo + " identify " + log + " --initial " + kData +
+                               "/nominal_model.json -o " + model);
+  ASSERT_EQ(id.exit_code, 0) << id.out;
+  EXPECT_THAT(id.out, HasSubstr("converged"));
+  EXPECT_TRUE(std::filesystem::exists(model));
+}
+
+}  // namespace
