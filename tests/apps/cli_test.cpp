@@ -117,3 +117,14 @@ TEST(RuntimeLog, RoundTripsThroughIdentify) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, ABadFlagIsExitCodeTwoWithOneLine) {
+  const Output r = RunCommand(kPneumo + " simulate " + kData + "/gains_hand_tuned.json --plant moon");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.out, HasSubstr("pneumo: "));
+  EXPECT_THAT(r.out, HasSubstr("--plant"));
+}
+
+}  // namespace
