@@ -1,4 +1,4 @@
-// A counting global operator new for this test binary (counting_new_test.cpp): while a thread
+// A counting global operator new for this test binary (counting_new.cpp): while a thread
 // has armed it, every allocation that thread makes is counted.
 #pragma once
 

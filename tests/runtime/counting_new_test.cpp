@@ -1,40 +1,11 @@
-// The replaced global allocation functions, in their own file so that no call site sees both the
-// malloc inside new and the free inside delete.
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+// The counting operator new of counting_new.cpp counts the armed thread's allocations.
 #include <gtest/gtest.h>
 
 #include "runtime/counting_new.hpp"
 
-namespace {
-thread_local bool t_armed = false;
-std::atomic<long> g_count{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (t_armed) g_count.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 namespace pneumo::test {
-void ArmAllocationCounter() {
-  g_count = 0;
-  t_armed = true;
-}
-long DisarmAllocationCounter() {
-  t_armed = false;
-  return g_count.load();
-}
-
 namespace {
+
 TEST(CountingNew, CountsTheArmedThreadsAllocations) {
   ArmAllocationCounter();
   auto* p = new int(3);
@@ -42,5 +13,6 @@ TEST(CountingNew, CountsTheArmedThreadsAllocations) {
   delete p;
   EXPECT_EQ(n, 1);
 }
+
 }  // namespace
 }  // namespace pneumo::test
