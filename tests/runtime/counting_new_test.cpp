@@ -6,12 +6,18 @@
 namespace pneumo::test {
 namespace {
 
+// The pointer escapes through a volatile, so the compiler may not elide the new/delete pair
+// (C++14 lets it elide allocations nobody can observe).
+int* volatile g_sink = nullptr;
+
 TEST(CountingNew, CountsTheArmedThreadsAllocations) {
   ArmAllocationCounter();
-  auto* p = new int(3);
+  g_sink = new int(3);
+  void* raw = ::operator new(64);
   const long n = DisarmAllocationCounter();
-  delete p;
-  EXPECT_EQ(n, 1);
+  ::operator delete(raw);
+  delete g_sink;
+  EXPECT_EQ(n, 2);
 }
 
 }  // namespace
