@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "pneumo/model/json_io.hpp"
 #include "stage_commands.hpp"
 
 namespace pneumo::apps {
@@ -64,7 +65,9 @@ int RunPipeline(const PipelineArgs& a) {
   ValidateArgs va;
   va.gains_path = gains_path;
   va.plant = a.plant;
-  va.box_path = synthesis_box;  // the whole box, even when the certificate covers a fraction
+  // Over what the certificate proves (its box x box_fraction): a Monte Carlo outside the proof
+  // would test the law's luck, not the synthesis. A fraction < 1 fails the pipeline below.
+  va.box_path.clear();
   va.spec_path = a.spec_path;
   va.runs = a.runs;
   va.seed = a.seed;
@@ -73,11 +76,18 @@ int RunPipeline(const PipelineArgs& a) {
   va.report_dir = dir + "/report";
   va.junit_path = dir + "/junit.xml";
   va.command_line = "pneumo pipeline (validate step)";
-  const int rc = RunValidate(va);
+  const int validated = RunValidate(va);
+  const double fraction = model::ReadGains(gains_path).certificate.value("box_fraction", 0.0);
+  const int rc = validated != 0 ? validated : (fraction < 1.0 ? 1 : 0);
   std::printf("\npipeline: %s: model %s, box %s, gains %s (certificate and validation inside), "
               "report %s/report/report.md\n",
               rc == 0 ? "PASS" : "FAIL", model_path.c_str(), box_path.c_str(), gains_path.c_str(),
               dir.c_str());
+  if (fraction < 1.0)
+    std::printf("pipeline: the gains are certified and validated for %.3g of %s only: no gains "
+                "meet eq. 18 over all of it; validate the rest with\n  pneumo validate %s --box %s "
+                "--no-write\n",
+                fraction, synthesis_box.c_str(), gains_path.c_str(), synthesis_box.c_str());
   return rc;
 }
 

@@ -69,12 +69,29 @@ model::UncertaintyBox ChooseBox(const ValidateArgs& args, const model::Gains& ga
   return model::UncertaintyBox{};
 }
 
+// --trajectory, else the one the certificate was computed for, else the paper's.
+std::string TrajectorySource(const ValidateArgs& args, const model::Gains& gains) {
+  if (!args.trajectory_path.empty()) return args.trajectory_path;
+  const nlohmann::json& c = gains.certificate;
+  if (c.is_object() && c.contains("details") && c.at("details").is_object() &&
+      c.at("details").contains("trajectory"))
+    return "the certificate's";
+  return "the paper's";
+}
+
+model::Trajectory ChooseTrajectory(const ValidateArgs& args, const model::Gains& gains) {
+  if (!args.trajectory_path.empty()) return model::ReadTrajectory(args.trajectory_path);
+  if (TrajectorySource(args, gains) == "the certificate's")
+    return model::TrajectoryFromJson(gains.certificate.at("details").at("trajectory"),
+                                     args.gains_path + ": /certificate/details/trajectory");
+  return model::PaperTrajectory(gains.model.geometry.stroke_m);
+}
+
 validate::Scenario MakeScenario(const ValidateArgs& args, const model::Gains& gains,
                                 std::string* box_source) {
   validate::Scenario s;
   s.gains = gains;
-  s.trajectory = args.trajectory_path.empty() ? model::PaperTrajectory(gains.model.geometry.stroke_m)
-                                              : model::ReadTrajectory(args.trajectory_path);
+  s.trajectory = ChooseTrajectory(args, gains);
   s.box = ChooseBox(args, gains, box_source);
   s.plant = args.plant == "rig" ? validate::PlantKind::kRig : validate::PlantKind::kModel;
   s.rig = args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
@@ -134,6 +151,10 @@ int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec
     scenario.box = model::BoxFromJson(v.at("box"), args.gains_path, "/validation/box");
     box_source = "the validation block's box";
   }
+  if (v.is_object() && v.contains("trajectory") && args.trajectory_path.empty()) {
+    scenario.trajectory = model::TrajectoryFromJson(v.at("trajectory"), args.gains_path + ": /validation/trajectory");
+    from_block += " trajectory";
+  }
   scenario.metrics.sliding_band_m_s = spec.sliding_band_m_s;
   validate::SamplingOptions sampling{args.runs, args.seed, validate::ParseSamplingMethod(args.sampling), true};
   const validate::SamplePlan plan(scenario.box, sampling);
@@ -191,6 +212,8 @@ int RunValidate(const ValidateArgs& args) {
               box_source.c_str(), Percent(b.mass_rel).c_str(), Percent(b.viscous_rel).c_str(),
               Percent(b.dry_friction_rel).c_str(), Percent(b.phi_rel).c_str(), Percent(b.psi_rel).c_str(),
               gains.model.mechanics.mass_kg * (1 - b.mass_rel), gains.model.mechanics.mass_kg * (1 + b.mass_rel));
+  std::printf("trajectory: %s, %zu segments, %.3g s\n", TrajectorySource(args, gains).c_str(),
+              r.scenario.trajectory.segments().size(), r.scenario.trajectory.duration_s());
   PrintSummary(r, spec);
 
   if (!args.no_write) {
@@ -242,7 +265,7 @@ Command AddValidateCommand(CLI::App* app) {
   cmd->add_option("--junit", args->junit_path, "write JUnit XML: one test case per rule");
   cmd->add_option("--replay", args->replay, "rerun sample K alone; writes its time series and plots");
   cmd->add_option("--falsify", args->falsify, "worst-case search over the box with this many simulations");
-  cmd->add_option("--trajectory", args->trajectory_path, "pneumo.trajectory/1 file (default: the paper's)")
+  cmd->add_option("--trajectory", args->trajectory_path, "pneumo.trajectory/1 file (default: the certificate's, else the paper's)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--rig", args->rig_path, "pneumo.rig/1 parameters for --plant rig")->check(CLI::ExistingFile);
   cmd->add_flag("--no-write", args->no_write, "do not write the validation block into the gains file");

@@ -14,10 +14,7 @@ Sensors::Sensors(const SensorOptions& options, double sample_time_s, std::uint64
       rng_(seed) {}
 
 void Sensors::Reset(const State& x) {
-  previous_y_m_ = options_.ideal ? x.y_m
-                                 : Quantize(x.y_m, -0.5 * options_.position_span_m,
-                                            options_.position_span_m);
-  velocity_m_s_ = 0.0;
+  velocity_m_s_ = x.v_m_s;
 }
 
 double Sensors::Quantize(double value, double low, double span) const {
@@ -44,9 +41,10 @@ Measurement Sensors::Sample(double t_s, const State& x) {
                       options_.pressure_span_Pa);
   m.p_N_Pa = Quantize(x.p_N_Pa + options_.pressure_noise_Pa * unit_normal_(rng_), 0.0,
                       options_.pressure_span_Pa);
-  velocity_m_s_ += filter_gain_ * ((m.y_m - previous_y_m_) / sample_time_s_ - velocity_m_s_);
-  previous_y_m_ = m.y_m;
-  m.v_m_s = velocity_m_s_;
+  // The differentiator's first-order lag, stepped once per sample on the true velocity.
+  velocity_m_s_ += filter_gain_ * (x.v_m_s - velocity_m_s_);
+  m.v_m_s = Quantize(velocity_m_s_ + options_.velocity_noise_m_s * unit_normal_(rng_),
+                     -0.5 * options_.velocity_span_m_s, options_.velocity_span_m_s);
   return m;
 }
 

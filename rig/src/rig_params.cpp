@@ -169,6 +169,8 @@ RigParams RigParamsFromJson(const json& j, const std::string& name) {
     r->Number("position_span_m", &p.sensors.position_span_m, kPositive);
     r->Number("pressure_span_Pa", &p.sensors.pressure_span_Pa, kPositive);
     r->Number("velocity_cutoff_Hz", &p.sensors.velocity_cutoff_Hz, kPositive);
+    r->Number("velocity_noise_m_s", &p.sensors.velocity_noise_m_s, kNonNegative);
+    r->Number("velocity_span_m_s", &p.sensors.velocity_span_m_s, kPositive);
   });
   top.Number("mass_kg", &p.mass_kg, kPositive);
   top.Number("atmospheric_pressure_Pa", &p.atmospheric_pressure_Pa, kPositive);
@@ -209,7 +211,9 @@ json ToJson(const RigParams& p) {
                   {"adc_bits", p.sensors.adc_bits},
                   {"position_span_m", p.sensors.position_span_m},
                   {"pressure_span_Pa", p.sensors.pressure_span_Pa},
-                  {"velocity_cutoff_Hz", p.sensors.velocity_cutoff_Hz}};
+                  {"velocity_cutoff_Hz", p.sensors.velocity_cutoff_Hz},
+                  {"velocity_noise_m_s", p.sensors.velocity_noise_m_s},
+                  {"velocity_span_m_s", p.sensors.velocity_span_m_s}};
   j["mass_kg"] = p.mass_kg;
   j["atmospheric_pressure_Pa"] = p.atmospheric_pressure_Pa;
   j["supply_pressure_Pa"] = p.supply_pressure_Pa;

@@ -47,5 +47,34 @@ TEST(Metrics, ResetForgetsThePreviousRun) {
   EXPECT_EQ(m.saturated_fraction, 0.0);
 }
 
+// The vibration metric is a 2nd-order Butterworth high-pass (bilinear, prewarped at f_c): on a
+// sine of frequency f its steady-state gain is 1 / sqrt(1 + (tan(pi f_c Ts) / tan(pi f Ts))^4),
+// so the RMS of a long run is that gain times amplitude / sqrt(2).
+double VibrationOfASine(double amplitude, double f_Hz, double Ts) {
+  const model::Trajectory traj(0.0, {{Segment::Kind::kHold, 40.0, 0.0}});
+  MetricsAccumulator acc(traj, MetricsOptions{.vibration_highpass_Hz = 10.0});
+  acc.Reset(Ts);
+  const auto n = static_cast<int>(40.0 / Ts);
+  for (int k = 0; k < n; ++k)
+    acc.Add(k * Ts, 0.0, 0.0, 0.0, false, 0.0, amplitude * std::sin(2 * M_PI * f_Hz * k * Ts));
+  return acc.Finish(Ts).vibration_rms_m_s;
+}
+
+double ButterworthGain(double f_Hz, double Ts) {
+  const double r = std::tan(M_PI * 10.0 * Ts) / std::tan(M_PI * f_Hz * Ts);
+  return 1.0 / std::sqrt(1.0 + r * r * r * r);
+}
+
+TEST(Metrics, VibrationIsTheVelocityErrorAboveTenHertz) {
+  const double Ts = 0.004;
+  // 40 Hz passes (gain 0.996), 1 Hz, the trajectory's band, is cut by ~100^2.
+  EXPECT_NEAR(VibrationOfASine(0.01, 40.0, Ts), ButterworthGain(40.0, Ts) * 0.01 / std::sqrt(2.0),
+              2e-5);
+  EXPECT_NEAR(VibrationOfASine(0.01, 10.0, Ts), 0.01 / std::sqrt(2.0) / std::sqrt(2.0), 2e-5);
+  const double slow = VibrationOfASine(0.1, 1.0, Ts);
+  EXPECT_NEAR(slow, ButterworthGain(1.0, Ts) * 0.1 / std::sqrt(2.0), 2e-5);
+  EXPECT_LT(slow, 1e-3);
+}
+
 }  // namespace
 }  // namespace pneumo::validate

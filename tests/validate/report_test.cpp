@@ -67,7 +67,7 @@ TEST_F(ReportTest, WritesThePlotsWithGnuplot) {
 TEST_F(ReportTest, ReplayWritesALogWithTheReference) {
   Trace trace;
   const RunRecord run = ReplaySample(result->scenario, result->plan, 2, &trace);
-  EXPECT_EQ(ValidationBlock(*result, DefaultSpec(), "").at("aggregates").size(), 10u);
+  EXPECT_EQ(ValidationBlock(*result, DefaultSpec(), "").at("aggregates").size(), 11u);
   // The replayed run is the Monte Carlo's run, bit for bit.
   EXPECT_EQ(run.result.metrics.max_error_m, result->monte_carlo.runs[2].result.metrics.max_error_m);
   EXPECT_EQ(run.result.metrics.du_rms_V, result->monte_carlo.runs[2].result.metrics.du_rms_V);

@@ -87,20 +87,35 @@ TEST(Validation, LambdaSoHighThatTheLawSaturatesFailsTheSaturationRule) {
   EXPECT_EQ(saturation.failures, r.verdict.runs);
 }
 
-TEST(Validation, HandTunedGainsTrackTheNominalPlantButChatter) {
-  // The truth about data/gains_hand_tuned.json on the default spec: on the nominal plant the
-  // tracking rules hold (max error < 3 mm, steady state < 0.1 mm), but u changes by several volts
-  // from one sample to the next (the twisting switch of v_c divided by B0), which the chattering
-  // rule refuses. Over the whole Table I box the corners also break the tracking rules (see the
-  // report of issue 5); the spec is not loosened to hide it.
+TEST(Validation, HandTunedGainsMeetTheSpecOnTheNominalPlantOnly) {
+  // The truth about data/gains_hand_tuned.json on the default spec: on the nominal plant every
+  // rule holds (u switches by several volts a sample, the twisting switch of v_c over B0, but
+  // the carriage's vibration stays below 4.5 mm/s); Table I's corners break the tracking rules.
   Scenario s = HandTuned();
   ValidationOptions o;
   o.sampling = {.random_runs = 0, .seed = 1, .include_corners = false};
+  const ValidationResult nominal = Validate(s, DefaultSpec(), o);
+  ASSERT_EQ(nominal.monte_carlo.runs.size(), 1u);
+  EXPECT_THAT(BrokenRules(DefaultSpec(), nominal.monte_carlo.runs[0].result), ::testing::IsEmpty());
+  EXPECT_GT(nominal.monte_carlo.runs[0].result.metrics.du_rms_V, 1.0);
+  EXPECT_EQ(nominal.verdict.failures, 0u);  // one run alone cannot bound the probability
+  o.sampling.include_corners = true;
+  const ValidationResult corners = Validate(s, DefaultSpec(), o);
+  EXPECT_FALSE(corners.verdict.pass);
+  EXPECT_GT(corners.verdict.rules[0].failures, 0u);  // max_tracking_error
+}
+
+TEST(Validation, GainsThreeTimesTooHighChatterAndFailTheVibrationRule) {
+  // Tripling alpha_m and alpha_M triples the jerk switched each sample: the carriage vibrates.
+  Scenario s = HandTuned();
+  s.gains.controller.alpha_m *= 3.0;
+  s.gains.controller.alpha_M *= 3.0;
+  ValidationOptions o;
+  o.sampling = {.random_runs = 0, .seed = 1, .include_corners = false};
   const ValidationResult r = Validate(s, DefaultSpec(), o);
-  ASSERT_EQ(r.monte_carlo.runs.size(), 1u);
-  const std::vector<std::string> broken = BrokenRules(DefaultSpec(), r.monte_carlo.runs[0].result);
-  EXPECT_THAT(broken, ::testing::ElementsAre("chattering"));
-  EXPECT_LT(r.monte_carlo.runs[0].result.metrics.max_error_m, 3e-3);
+  ASSERT_EQ(r.verdict.rules[2].rule.name, "chattering");
+  EXPECT_EQ(r.verdict.rules[2].failures, 1u);
+  EXPECT_GT(r.monte_carlo.runs[0].result.metrics.vibration_rms_m_s, 4.5e-3);
   EXPECT_FALSE(r.verdict.pass);
 }
 

@@ -28,7 +28,7 @@ RunResult ClosedLoopSimulator::Run(model::Plant* plant, model::TwistingLaw* law,
   const std::size_t n = samples(Ts);
   plant->Reset(trajectory_->initial_position_m());
   law->Reset();
-  metrics_.Reset();
+  metrics_.Reset(Ts);
   if (trace) trace->Clear(), trace->Reserve(n);
   RunResult result;
   for (std::size_t k = 0; k < n; ++k) {
@@ -39,7 +39,7 @@ RunResult ClosedLoopSimulator::Run(model::Plant* plant, model::TwistingLaw* law,
     const model::State truth = plant->true_state();
     // The true sliding variable (eq. 12 on the true state), for the time to reach 2-sliding.
     const double s_true = truth.v_m_s - ref.dy_m_s + lambda * (truth.y_m - ref.y_m);
-    metrics_.Add(t, truth.y_m, ref.y_m, out.u_V, out.saturated, s_true);
+    metrics_.Add(t, truth.y_m, ref.y_m, out.u_V, out.saturated, s_true, truth.v_m_s - ref.dy_m_s);
     result.stopped_at_end_stop |= (m.status & model::kStatusEndStop) != 0;
     if (trace) {
       trace->t_s.push_back(t);

@@ -5,7 +5,7 @@
 namespace pneumo::validate {
 namespace {
 
-constexpr std::array<MetricInfo, 10> kTable = {{
+constexpr std::array<MetricInfo, 11> kTable = {{
     {"max_error_moves_m", "max |y - y_ref| while the reference moves",
      [](const RunResult& r) { return r.metrics.max_error_moves_m; }, 1e3, "mm"},
     {"max_error_m", "max |y - y_ref| over the whole run",
@@ -18,6 +18,8 @@ constexpr std::array<MetricInfo, 10> kTable = {{
      [](const RunResult& r) { return r.metrics.du_rms_V; }, 1.0, "V"},
     {"u_total_variation_V_per_s", "chattering: total variation of u per second",
      [](const RunResult& r) { return r.metrics.u_total_variation_V_per_s; }, 1.0, "V/s"},
+    {"vibration_rms_m_s", "chattering of the motion: RMS of v - v_ref above 10 Hz",
+     [](const RunResult& r) { return r.metrics.vibration_rms_m_s; }, 1e3, "mm/s"},
     {"saturated_fraction", "fraction of samples where the law clipped u",
      [](const RunResult& r) { return r.metrics.saturated_fraction; }, 100.0, "%"},
     {"time_to_2sliding_s", "time from which |s| stays in the sliding band",
