@@ -126,6 +126,14 @@ void IntegrateStickSlip(const System& sys, double duration_s, double max_step_s,
       *x = next;
       remaining -= h;
     }
+    if (remaining > kMinStep) {
+      // Eight events in one step: the carriage chatters between sticking and sliding at the
+      // breakaway force (Zeno). Its Filippov motion there is to stay at v = 0; the pressures must
+      // still move for the rest of the step, or time is lost and the plant freezes.
+      x->v_m_s = 0.0;
+      *motion = Motion::kStuck;
+      *x = Rk4Step(sys, *x, remaining, Motion::kStuck);
+    }
   }
 }
 
