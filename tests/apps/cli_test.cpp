@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "pneumo/model/json_io.hpp"
 #include "pneumo/model/log_io.hpp"
 
 namespace {
@@ -125,6 +126,35 @@ TEST(Cli, ABadFlagIsExitCodeTwoWithOneLine) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.out, HasSubstr("pneumo: "));
   EXPECT_THAT(r.out, HasSubstr("--plant"));
+}
+
+// The issue's claim end to end: gains that synthesize certifies pass validate over the box they
+// are certified for (15 % of Table I, on the gentle trajectory's tube, where eq. 18 has gains
+// for the whole box), and the same gains fail over the whole of Table I, which they were not
+// proven for: the Monte Carlo can tell the two apart.
+TEST(SynthesizeThenValidate, CertifiedGainsPassOverTheirBoxAndFailOverTableI) {
+  const auto dir = TempDir();
+  const std::string box = (dir / "box.json").string(), gains = (dir / "gains.json").string();
+  {
+    std::ofstream f(box);
+    f << R"({"schema": "pneumo.box/1", "viscous_rel": 0.03, "dry_friction_rel": 0.135,
+             "phi_rel": 0.0225, "psi_rel": 0.0075, "mass_rel": 0.075,
+             "dry_friction_rate_N_per_s": 300.0})";
+  }
+  const Output s = RunCommand(kPneumo + " synthesize " + kData + "/nominal_model.json --box " + box +
+                              " --trajectory " + kData + "/trajectory_gentle.json --domain tube -o " + gains);
+  ASSERT_EQ(s.exit_code, 0) << s.out;
+  EXPECT_EQ(pneumo::model::ReadGains(gains).certificate.at("box_fraction").get<double>(), 1.0) << s.out;
+
+  const Output v = RunCommand(kPneumo + " validate " + gains + " --runs 200 --no-write");
+  EXPECT_EQ(v.exit_code, 0) << v.out;
+  EXPECT_THAT(v.out, HasSubstr("trajectory: the certificate's"));
+  EXPECT_THAT(v.out, HasSubstr("verdict: PASS: 0 of 329 runs fail"));
+
+  const Output t1 = RunCommand(kPneumo + " validate " + gains + " --box " + kData +
+                               "/box_table1.json --runs 50 --no-write");
+  EXPECT_EQ(t1.exit_code, 1) << t1.out;
+  EXPECT_THAT(t1.out, HasSubstr("verdict: FAIL"));
 }
 
 }  // namespace
