@@ -123,18 +123,34 @@ std::string Join(const std::vector<std::string>& v, const char* sep = ", ") {
   return s.empty() ? "none" : s;
 }
 
-// Histogram of `values` (already in display units) as "centre count" lines, 40 bins.
-std::string HistogramDat(const std::vector<double>& values, double* width) {
+// Histogram of `values` (already in display units) as "centre count width" lines, 40 bins.
+// When a few outliers squash the bulk (max > 10 x the 95th percentile, all values positive) the
+// bins are geometric and *log_x is set, so both the bulk and the outliers stay readable.
+std::string HistogramDat(const std::vector<double>& values, bool* log_x) {
   const auto [lo_it, hi_it] = std::minmax_element(values.begin(), values.end());
   const double lo = *lo_it, hi = *hi_it;
+  std::vector<double> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  const double p95 = sorted[static_cast<std::size_t>(0.95 * static_cast<double>(sorted.size() - 1))];
+  *log_x = lo > 0.0 && hi > 10.0 * p95;
   const int bins = 40;
-  *width = hi > lo ? (hi - lo) / bins : std::max(1e-9, std::abs(lo) * 0.01 + 1e-9);
+  std::vector<double> edges(bins + 1);
+  for (int b = 0; b <= bins; ++b) {
+    const double f = static_cast<double>(b) / bins;
+    edges[static_cast<std::size_t>(b)] =
+        *log_x ? lo * std::pow(hi / lo, f)
+               : (hi > lo ? lo + (hi - lo) * f : lo + (f - 0.5) * (std::abs(lo) * 0.02 + 1e-9));
+  }
   std::vector<std::size_t> count(bins, 0);
-  for (double v : values)
-    ++count[static_cast<std::size_t>(std::clamp(static_cast<int>((v - lo) / *width), 0, bins - 1))];
-  std::string out = "# bin_centre count\n";
-  for (int b = 0; b < bins; ++b)
-    out += F("%.6g %zu\n", lo + (b + 0.5) * *width, count[static_cast<std::size_t>(b)]);
+  for (double v : values) {
+    const auto it = std::upper_bound(edges.begin() + 1, edges.end() - 1, v);
+    ++count[static_cast<std::size_t>(it - edges.begin() - 1)];
+  }
+  std::string out = "# bin_centre count bin_width\n";
+  for (std::size_t b = 0; b < count.size(); ++b) {
+    const double centre = *log_x ? std::sqrt(edges[b] * edges[b + 1]) : 0.5 * (edges[b] + edges[b + 1]);
+    out += F("%.6g %zu %.6g\n", centre, count[b], edges[b + 1] - edges[b]);
+  }
   return out;
 }
 
@@ -142,6 +158,7 @@ std::string TimePlots(const std::string& png_error, const std::string& png_contr
                       const std::string& title, const std::vector<std::string>& error_curves,
                       const std::vector<std::string>& control_curves) {
   std::string gp = detail::PngPreamble();
+  gp += "set key below horizontal\n";  // five curves: below the plot, none is clipped
   gp += "set output '" + png_error + "'\n";
   gp += "set title \"" + title + ": tracking error (cf. the paper's fig. 4 and 6)\"\n";
   gp += "set xlabel 't [s]'\nset ylabel 'y - y_{ref} [mm]'\nset y2label 'y_{ref} [mm]'\n"
@@ -152,6 +169,7 @@ std::string TimePlots(const std::string& png_error, const std::string& png_contr
   gp += "set title \"" + title + ": control input (cf. the paper's fig. 5)\"\n";
   gp += "set ylabel 'u [V]'\n";
   gp += "plot " + Join(control_curves, ", \\\n     ") + "\n";
+  gp += "set key top right\n";
   return gp;
 }
 
@@ -181,21 +199,22 @@ ReportOutcome WriteReport(const std::string& dir, const ValidationResult& r, con
   }
   model::WriteFileAtomically(Path(dir, "envelope.dat"), EnvelopeDat(r.monte_carlo.traces, Ts));
 
-  // Per run: index, true mass, max error [mm], RMS du [V], steady state [um], pass.
-  std::string runs_dat = "# index mass_kg max_error_mm du_rms_V steady_state_um pass\n";
-  std::vector<double> max_error_mm, du_rms;
+  // Per run: index, true mass, max error [mm], RMS du [V], steady state [um], pass, vibration.
+  std::string runs_dat = "# index mass_kg max_error_mm du_rms_V steady_state_um pass vibration_mm_s\n";
+  std::vector<double> max_error_mm, vibration_mm_s;
   for (const RunRecord& run : runs) {
     const Metrics& m = run.result.metrics;
-    runs_dat += F("%zu %.3f %.5f %.5f %.3f %d\n", run.sample.index,
+    runs_dat += F("%zu %.3f %.5f %.5f %.3f %d %.5f\n", run.sample.index,
                   TrueMass_kg(sc, run.sample.perturbation), 1e3 * m.max_error_m, m.du_rms_V,
-                  1e6 * m.steady_state_error_m, Passes(spec, run.result) ? 1 : 0);
+                  1e6 * m.steady_state_error_m, Passes(spec, run.result) ? 1 : 0,
+                  1e3 * m.vibration_rms_m_s);
     max_error_mm.push_back(1e3 * m.max_error_m);
-    du_rms.push_back(m.du_rms_V);
+    vibration_mm_s.push_back(1e3 * m.vibration_rms_m_s);
   }
   model::WriteFileAtomically(Path(dir, "runs.dat"), runs_dat);
-  double width_error = 0, width_du = 0;
-  model::WriteFileAtomically(Path(dir, "hist_max_error.dat"), HistogramDat(max_error_mm, &width_error));
-  model::WriteFileAtomically(Path(dir, "hist_chattering.dat"), HistogramDat(du_rms, &width_du));
+  bool log_error = false, log_vibration = false;
+  model::WriteFileAtomically(Path(dir, "hist_max_error.dat"), HistogramDat(max_error_mm, &log_error));
+  model::WriteFileAtomically(Path(dir, "hist_chattering.dat"), HistogramDat(vibration_mm_s, &log_vibration));
 
   const std::string kept = F("%zu runs kept", r.monte_carlo.traces.size());
   std::vector<std::string> e_curves, u_curves;
@@ -224,18 +243,23 @@ ReportOutcome WriteReport(const std::string& dir, const ValidationResult& r, con
                     *rule->max * scale, *rule->max * scale, *rule->max * scale)
                 : std::string();
   };
-  gp += "set output 'hist_max_error.png'\nset title 'max |y - y_{ref}| over the runs'\n"
-        "set xlabel 'max |e| [mm]'\nset ylabel 'runs'\nset style fill solid 0.7 border -1\n";
-  gp += limit_line(RuleOn(spec, "max_error_m"), 1e3);
-  gp += F("set boxwidth %.6g\nplot 'hist_max_error.dat' using 1:2 with boxes lc rgb '#4a76c9' notitle\n",
-          width_error);
-  gp += "unset arrow 1\nunset label 1\n";
-  gp += "set output 'hist_chattering.png'\nset title 'chattering: RMS of u[k] - u[k-1] over the runs'\n"
-        "set xlabel 'RMS du [V]'\n";
-  gp += limit_line(RuleOn(spec, "du_rms_V"), 1.0);
-  gp += F("set boxwidth %.6g\nplot 'hist_chattering.dat' using 1:2 with boxes lc rgb '#4a76c9' notitle\n",
-          width_du);
-  gp += "unset arrow 1\nunset label 1\nset style fill empty\n";
+  const auto histogram = [&](const char* png, const char* title, const char* xlabel,
+                              const char* dat, const Rule* rule, double scale, bool log_x) {
+    std::string h = F("set output '%s'\nset title '%s%s'\nset xlabel '%s'\nset ylabel 'runs'\n"
+                      "set style fill solid 0.7 border -1\n",
+                      png, title, log_x ? " (log axis: outliers)" : "", xlabel);
+    h += log_x ? "set logscale x\n" : "unset logscale x\n";
+    h += limit_line(rule, scale);
+    h += F("plot '%s' using 1:2:3 with boxes lc rgb '#4a76c9' notitle\n", dat);
+    h += "unset arrow 1\nunset label 1\nunset logscale x\n";
+    return h;
+  };
+  gp += histogram("hist_max_error.png", "max |y - y_{ref}| over the runs", "max |e| [mm]",
+                  "hist_max_error.dat", RuleOn(spec, "max_error_m"), 1e3, log_error);
+  gp += histogram("hist_chattering.png", "chattering: vibration of the carriage above 10 Hz",
+                  "RMS of v - v_{ref} above 10 Hz [mm/s]", "hist_chattering.dat",
+                  RuleOn(spec, "vibration_rms_m_s"), 1e3, log_vibration);
+  gp += "set style fill empty\n";
   gp += "set output 'max_error_vs_mass.png'\nset title 'max |e| of each run against its true mass'\n"
         "set xlabel 'true mass [kg]'\nset ylabel 'max |e| [mm]'\n";
   if (const Rule* rule = RuleOn(spec, "max_error_m"))
