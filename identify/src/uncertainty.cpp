@@ -32,6 +32,30 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
       vis = std::max(vis, std::abs(ee.viscous_per_log[l] - b) / b);
       dry = std::max(dry, std::abs(ee.dry_friction_per_log[l] - F) / F);
     }
+  // The friction the data show, not only the estimate's spread: on sliding stretches of each
+  // log, the force the identified mechanics leave over, sgn(v) (S_P p_P - S_N p_N - F_ext - b v
+  // - M a), averaged over kFrictionAverage intervals of one direction. Its 95 % envelope around
+  // F_dry covers what one Coulomb level misses (breakaway, Stribeck, friction that varies).
+  constexpr std::size_t kFrictionAverage = 5;
+  std::vector<double> friction_rel;
+  const auto& geo = m.geometry;
+  for (std::size_t l = 0; l < logs.size() && l < masses_kg.size(); ++l) {
+    const PreparedLog& log = logs[l];
+    for (std::size_t i0 = 0; i0 + kFrictionAverage < log.n; i0 += kFrictionAverage) {
+      const IntervalMode mode = log.mode[i0];
+      if (mode == IntervalMode::kSlow) continue;
+      double sum = 0.0;
+      bool same = true;
+      for (std::size_t i = i0; i < i0 + kFrictionAverage && same; ++i) {
+        same = log.mode[i] == mode;
+        const double drive = geo.area_P_m2 * log.p_P[i] - geo.area_N_m2 * log.p_N[i] -
+                             m.mechanics.external_force_N - b * log.v[i] - masses_kg[l] * log.a[i];
+        sum += mode == IntervalMode::kForward ? drive : -drive;
+      }
+      if (same) friction_rel.push_back(std::abs(sum / kFrictionAverage - F) / F);
+    }
+  }
+  if (!friction_rel.empty()) dry = std::max(dry, Quantile(friction_rel, 0.95));
   box.viscous_rel = std::min(vis, 0.95);
   box.dry_friction_rel = std::min(dry, 0.95);
 

@@ -121,6 +121,28 @@ void CheckRecovery(const RigCase& c, const char* tag, ClaimStaticFlowN claim_n) 
     }
   }
 
+  // The box's dry friction must hold the rig's own Stribeck friction at the speeds the carriage
+  // slides at (|v| > 1 cm/s), for at least 90 % of those samples: F_c + (F_s - F_c)
+  // exp(-(v/v_s)^2) from the rig's parameters, against [F (1 - r), F (1 + r)].
+  {
+    const rig::FrictionParams& f = c.params.friction;
+    const double F = m.dry_friction_N, rel = r.box.dry_friction_rel;
+    std::size_t sliding = 0, covered = 0;
+    for (const NamedLog& l : c.logs)
+      for (double v : l.log.v_m_s) {
+        if (std::abs(v) <= 0.01) continue;
+        ++sliding;
+        const double z = v / f.stribeck_velocity_m_s;
+        const double rig_friction = f.coulomb_N + (f.static_N - f.coulomb_N) * std::exp(-z * z);
+        covered += rig_friction >= F * (1.0 - rel) && rig_friction <= F * (1.0 + rel) ? 1 : 0;
+      }
+    const double fraction = static_cast<double>(covered) / static_cast<double>(sliding);
+    std::printf("[%s] box dry friction +-%.1f %% around %.4g N holds the rig's sliding friction on "
+                "%.1f %% of %zu sliding samples\n",
+                tag, 100.0 * rel, F, 100.0 * fraction, sliding);
+    EXPECT_GT(fraction, 0.90) << "box dry_friction_rel " << rel;
+  }
+
   // Held out: against the rig's datasheet model (its true k, Coulomb and viscous friction,
   // degree-5 fits of the true static flow) on the same log with the true mass.
   ASSERT_EQ(r.validation.size(), 1u);
