@@ -71,28 +71,48 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
       phi_peak[c] = std::max(phi_peak[c], std::abs(model::EvaluatePolynomial(f.phi, p)));
     }
   }
-  auto add = [&](int c, double w, double p, double q_measured) {
-    const auto& f = c == 0 ? a.flow_P : a.flow_N;
-    const double q_model = model::MassFlow(f, w, p);
-    if (std::abs(w) >= 0.2 * u_max_V) {
-      const double psi_w = std::abs(model::FlowGain(f, w, p) * w);
-      if (psi_w > 0.0) psi_rel.push_back(std::abs(q_measured - q_model) / psi_w);
-    } else if (std::abs(w) < 0.05 * u_max_V && phi_peak[c] > 0.0) {
-      phi_rel.push_back(std::abs(q_measured - q_model) / phi_peak[c]);
+  // A residual r of the flow at input w is charged to psi when |w| >= 0.2 u_max (relative to
+  // |psi w|), to phi when |w| < 0.05 u_max (relative to phi's peak over the pressure range,
+  // since phi crosses zero); in between it says nothing about either alone. Bench points are
+  // static and nearly noise-free: their 95 % quantile is the envelope. A log's window carries
+  // the noise of a pressure rate (`noise`, as large as phi itself): its model error is taken
+  // as 2 x the RMS of r with the noise's variance removed, unbiased however small the error.
+  struct Moments { double sum_sq{}, noise_sq{}; std::size_t n{}; };
+  Moments log_phi, log_psi;
+  auto add = [&](int c, double w_min, double w_max, double psi_w, double r, double noise,
+                 bool bench_point) {
+    double scale = 0.0;
+    std::vector<double>* quantiles = nullptr;
+    Moments* moments = nullptr;
+    if (w_min * w_max > 0.0 && std::min(std::abs(w_min), std::abs(w_max)) >= 0.2 * u_max_V) {
+      scale = psi_w, quantiles = &psi_rel, moments = &log_psi;
+    } else if (std::max(std::abs(w_min), std::abs(w_max)) < 0.05 * u_max_V) {
+      scale = phi_peak[c], quantiles = &phi_rel, moments = &log_phi;
+    }
+    if (scale <= 0.0 || !std::isfinite(r)) return;
+    if (bench_point) {
+      quantiles->push_back(std::abs(r) / scale);
+    } else {
+      moments->sum_sq += (r / scale) * (r / scale);
+      moments->noise_sq += (noise / scale) * (noise / scale);
+      ++moments->n;
     }
   };
-  // The interval form of the pressure equations (as in the equation error), smoothed over 5
-  // intervals so that the envelope is the model's error rather than the rate's noise.
+  // The interval form of the pressure equations (as in the equation error), averaged over 5
+  // intervals so that the envelope is the model's error rather than the rate's noise. u changes
+  // every sample in a closed-loop log: a window counts when its inputs stay in one class.
   constexpr int kAverage = 5;
   for (const auto& log : logs) {
     const auto& L = *log.log;
     const auto& g = m.geometry;
     const double rT = m.gas.r_J_per_kg_K * m.gas.temperature_K;
     for (std::size_t i0 = 0; i0 + kAverage < log.n; i0 += kAverage) {
-      double qP = 0.0, qN = 0.0, mP = 0.0, mN = 0.0;
-      bool same_u = true;
+      double qP = 0.0, qN = 0.0, mP = 0.0, mN = 0.0, sP = 0.0, sN = 0.0, T = 0.0, VPs = 0.0,
+             VNs = 0.0;
+      double w_min = L.u_V[i0], w_max = L.u_V[i0];
       for (std::size_t i = i0; i < i0 + kAverage; ++i) {
-        same_u &= L.u_V[i] == L.u_V[i0];
+        const double w = L.u_V[i];
+        w_min = std::min(w_min, w), w_max = std::max(w_max, w);
         const double h = L.t_s[i + 1] - L.t_s[i];
         const double y = 0.5 * (L.y_m[i] + L.y_m[i + 1]), v = 0.5 * (log.v[i] + log.v[i + 1]);
         const double pP = 0.5 * (log.p_P[i] + log.p_P[i + 1]), pN = 0.5 * (log.p_N[i] + log.p_N[i + 1]);
@@ -100,20 +120,32 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
         const double VN = a.dead_volume_N_m3 + g.area_N_m2 * (0.5 * g.stroke_m - y);
         qP += VP * (L.p_P_Pa[i + 1] - L.p_P_Pa[i]) / h / krT + g.area_P_m2 * pP * v / rT;
         qN += VN * (L.p_N_Pa[i + 1] - L.p_N_Pa[i]) / h / krT - g.area_N_m2 * pN * v / rT;
-        mP += model::MassFlow(a.flow_P, L.u_V[i], pP);
-        mN += model::MassFlow(a.flow_N, -L.u_V[i], pN);
+        T += h, VPs += VP, VNs += VN;
+        mP += model::MassFlow(a.flow_P, w, pP);
+        mN += model::MassFlow(a.flow_N, -w, pN);
+        sP += std::abs(model::FlowGain(a.flow_P, w, pP) * w);
+        sN += std::abs(model::FlowGain(a.flow_N, -w, pN) * w);
       }
-      if (!same_u) continue;  // one input per average, so that |w| classifies it
-      const double pP = log.p_P[i0], pN = log.p_N[i0];
-      add(0, L.u_V[i0], pP, model::MassFlow(a.flow_P, L.u_V[i0], pP) + (qP - mP) / kAverage);
-      add(1, -L.u_V[i0], pN, model::MassFlow(a.flow_N, -L.u_V[i0], pN) + (qN - mN) / kAverage);
+      // The window's mean rate is nearly (p_end - p_start) / T: noise sqrt(2) sigma_p / T.
+      const double rate_noise = std::sqrt(2.0) * log.sigma_p_Pa / T;
+      add(0, w_min, w_max, sP / kAverage, (qP - mP) / kAverage, VPs / kAverage * rate_noise / krT,
+          false);
+      add(1, -w_max, -w_min, sN / kAverage, (qN - mN) / kAverage, VNs / kAverage * rate_noise / krT,
+          false);
     }
   }
   for (const auto& b_data : bench)
-    for (std::size_t i = 0; i < b_data.w_V.size(); ++i)
-      add(b_data.chamber, b_data.w_V[i], b_data.p_Pa[i], b_data.qm_kg_per_s[i]);
-  box.phi_rel = std::min(Quantile(phi_rel, 0.95), 0.95);
-  box.psi_rel = std::min(Quantile(psi_rel, 0.95), 0.95);
+    for (std::size_t i = 0; i < b_data.w_V.size(); ++i) {
+      const auto& f = b_data.chamber == 0 ? a.flow_P : a.flow_N;
+      const double w = b_data.w_V[i], p = b_data.p_Pa[i];
+      add(b_data.chamber, w, w, std::abs(model::FlowGain(f, w, p) * w),
+          b_data.qm_kg_per_s[i] - model::MassFlow(f, w, p), 0.0, true);
+    }
+  const auto from_logs = [](const Moments& mo) {
+    return mo.n < 10 ? 0.0 : 2.0 * std::sqrt(std::max(0.0, (mo.sum_sq - mo.noise_sq) / static_cast<double>(mo.n)));
+  };
+  box.phi_rel = std::min(std::max(Quantile(phi_rel, 0.95), from_logs(log_phi)), 0.95);
+  box.psi_rel = std::min(std::max(Quantile(psi_rel, 0.95), from_logs(log_psi)), 0.95);
   return box;
 }
 

@@ -179,5 +179,41 @@ TEST(IdentifyVirtualRig, DISABLED_LargerRigStaticFlowOfBothChambersWithinFivePer
   CheckRecovery(*LargeRigCase(), "50/25 mm rig", ClaimStaticFlowN::kYes);
 }
 
+// Without a flow bench the box comes from the logs alone, and must still hold the fit's real
+// flow error: at the pressures the logs visit (below supply) and |w| of 0.2, 0.5, 1 x u_max, the
+// rig's true static flow differs from the fitted one by at most phi_rel |phi|_peak +
+// psi_rel |psi w| on at least 90 % of the points. (A box of zeros once came out here.)
+TEST(IdentifyVirtualRig, BoxFromLogsAloneHoldsTheFitsFlowError) {
+  const rig::RigParams params = rig::DefaultRigParams();
+  const std::vector<NamedLog> logs = {test::RigTrackingLog(params, 17.0, 1.1, 15.0, 2),
+                                      test::RigTrackingLog(params, 27.0, 0.9, 20.0, 1)};
+  const IdentifyResult r = Identify(logs, test::PerturbedInitial(params), {}, IdentifyOptions{});
+  ASSERT_TRUE(r.ok()) << r.message;
+  std::size_t points = 0, covered = 0;
+  for (const rig::Chamber ch : {rig::Chamber::kP, rig::Chamber::kN}) {
+    const auto& fit = ch == rig::Chamber::kP ? r.model.flow.P : r.model.flow.N;
+    const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V,
+                                            fit.psi_neg_kg_per_s_V};
+    double phi_peak = 0.0;
+    for (int i = 0; i <= 60; ++i)
+      phi_peak = std::max(phi_peak, std::abs(model::EvaluatePolynomial(
+                                        f.phi, 1e5 + 6e5 * i / 60.0)));
+    test::PressureRange range = test::VisitedPressures(logs, ch);
+    range.hi_Pa = std::min(range.hi_Pa, params.supply_pressure_Pa);
+    const double u_max = rig::ValveOf(params, ch).u_max_V;
+    for (double w_rel : {-1.0, -0.5, -0.2, 0.2, 0.5, 1.0})
+      for (int i = 0; i <= 20; ++i, ++points) {
+        const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 20.0, w = w_rel * u_max;
+        const double err = std::abs(model::MassFlow(f, w, p) - rig::ChamberMassFlow(params, ch, w, p));
+        const double allowed = r.box.phi_rel * phi_peak + r.box.psi_rel * std::abs(model::FlowGain(f, w, p) * w);
+        covered += err <= allowed ? 1 : 0;
+      }
+  }
+  const double fraction = static_cast<double>(covered) / static_cast<double>(points);
+  std::printf("box phi %.3f psi %.3f holds the fitted flow's error on %.1f %% of %zu points\n",
+              r.box.phi_rel, r.box.psi_rel, 100.0 * fraction, points);
+  EXPECT_GT(fraction, 0.90);
+}
+
 }  // namespace
 }  // namespace pneumo::identify
