@@ -86,8 +86,30 @@ std::vector<std::string> WritePlots(const IdentifyResult& result,
     for (double u : l.log.u_V) u_max = std::max(u_max, std::abs(u));
   for (int c = 0; c < 2; ++c) {
     const std::string chamber = c == 0 ? "P" : "N";
+    const FlowChamber which = c == 0 ? FlowChamber::kP : FlowChamber::kN;
+    // The curves at inputs the bench measured, so that each curve has its own points to meet;
+    // without a bench, at the span of the logs' inputs.
+    std::vector<double> levels;
+    for (const auto& fl : flows)
+      if (fl.chamber == which) levels.insert(levels.end(), fl.flow.u_V.begin(), fl.flow.u_V.end());
+    std::sort(levels.begin(), levels.end());
+    levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+    std::vector<double> ws;
+    const double span = levels.empty() ? u_max : std::max(std::abs(levels.front()), std::abs(levels.back()));
+    for (double target : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
+      double w = target * span;
+      if (!levels.empty())
+        w = *std::min_element(levels.begin(), levels.end(), [&](double x, double y) {
+          return std::abs(x - target * span) < std::abs(y - target * span);
+        });
+      if (ws.empty() || w != ws.back()) ws.push_back(w);
+    }
+    // The pressures the logs visit: outside them only the bench constrains the fit.
+    double visited_lo = 1e300, visited_hi = -1e300;
+    for (const auto& l : logs)
+      for (double p : c == 0 ? l.log.p_P_Pa : l.log.p_N_Pa)
+        visited_lo = std::min(visited_lo, p), visited_hi = std::max(visited_hi, p);
     const fs::path curves = dir / ("flow_" + chamber + ".dat");
-    const std::vector<double> ws = {-u_max, -0.5 * u_max, 0.0, 0.5 * u_max, u_max};
     {
       auto data = Open(curves);
       const auto& f = c == 0 ? a.flow_P : a.flow_N;
@@ -99,28 +121,42 @@ std::vector<std::string> WritePlots(const IdentifyResult& result,
         data << '\n';
       }
     }
+    // Bench points: p [bar], q [g/s], w [V], index of their curve (-1: an input without one).
     const fs::path bench = dir / ("bench_" + chamber + ".dat");
     bool any_bench = false;
     {
       auto data = Open(bench);
       for (const auto& fl : flows) {
-        if (fl.chamber == (c == 0 ? FlowChamber::kN : FlowChamber::kP)) continue;
-        for (std::size_t i = 0; i < fl.flow.size(); ++i, any_bench = true)
+        if (fl.chamber != which) continue;
+        for (std::size_t i = 0; i < fl.flow.size(); ++i, any_bench = true) {
+          const auto it = std::find(ws.begin(), ws.end(), fl.flow.u_V[i]);
           data << fl.flow.p_Pa[i] / 1e5 << ' ' << fl.flow.qm_kg_per_s[i] * 1e3 << ' '
-               << fl.flow.u_V[i] << '\n';
+               << fl.flow.u_V[i] << ' ' << (it == ws.end() ? -1 : it - ws.begin()) << '\n';
+        }
       }
     }
     const fs::path png = dir / ("flow_" + chamber + ".png");
     const fs::path gp = dir / ("flow_" + chamber + ".gp");
     auto s = Open(gp);
     s << "set terminal png size 1000,700\nset output " << Quoted(png.string()) << "\n"
-      << "set xlabel 'p [bar abs]'\nset ylabel 'q_m [g/s]'\nset grid\n"
-      << "set title " << Quoted("chamber " + chamber + ": identified static flow q(w, p)") << "\n"
-      << "plot ";
-    for (std::size_t k = 0; k < ws.size(); ++k)
-      s << (k ? ", " : "") << Quoted(curves.string()) << " u 1:" << k + 2 << " w l lw 2 t 'w = "
-        << std::round(ws[k] * 100.0) / 100.0 << " V'";
-    if (any_bench) s << ", " << Quoted(bench.string()) << " u 1:2 w p pt 7 ps 0.5 t 'flow bench'";
+      << "set xlabel 'p [bar abs]'\nset ylabel 'q_m [g/s]'\nset grid\nset key outside right top\n"
+      << "set title " << Quoted("chamber " + chamber + ": identified static flow q(w, p), lines; flow bench, points") << "\n";
+    if (visited_lo < visited_hi)
+      s << "set object 1 rect from " << visited_lo / 1e5 << ", graph 0 to " << visited_hi / 1e5
+        << ", graph 1 behind fc rgb '#eef3ea' fs solid noborder\n"
+        << "set label 1 'pressures in the logs' at " << 0.5 * (visited_lo + visited_hi) / 1e5
+        << ", graph 0.97 center\n";
+    s << "plot ";
+    for (std::size_t k = 0; k < ws.size(); ++k) {
+      s << (k ? ", " : "") << Quoted(curves.string()) << " u 1:" << k + 2 << " w l lw 2 lc " << k + 1
+        << " t 'w = " << std::round(ws[k] * 100.0) / 100.0 << " V'";
+      if (any_bench)
+        s << ", " << Quoted(bench.string()) << " u 1:($4 == " << k << " ? $2 : 1/0) w p pt 7 ps 0.8 lc "
+          << k + 1 << " notitle";
+    }
+    if (any_bench)
+      s << ", " << Quoted(bench.string())
+        << " u 1:($4 < 0 ? $2 : 1/0) w p pt 7 ps 0.3 lc rgb '#aaaaaa' t 'bench, other inputs'";
     s << "\n";
     s.close();
     Render(gp);

@@ -12,6 +12,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "pneumo/identify/report.hpp"
 #include "pneumo/model/json_io.hpp"
@@ -86,6 +87,31 @@ TEST(IdentifyCommand, WritesAModelThatReadsBackWithFitAndProvenance) {
   EXPECT_TRUE(m.provenance.at("options").contains("segment_length_s"));
   const pneumo::model::UncertaintyBox box = pneumo::model::ReadBox((dir / "box.json").string());
   EXPECT_GT(box.mass_rel, 0.0);
+}
+
+// --json prints one object (nothing else on stdout) and --plot DIR writes the figures:
+// measured vs model pressures and residuals per log, the flow characteristic of each chamber.
+TEST(IdentifyCommand, JsonIsOneObjectAndPlotWritesThePngs) {
+  const auto dir = TempDir();
+  const std::string plots = (dir / "plots").string();
+  // The subshell keeps stderr (progress) out of what is parsed.
+  const Output r = RunCommand("(" + kPneumo + " identify " + kData + "/logs/tracking_17kg.csv --initial " +
+                              kData + "/nominal_model.json --flow " + kData + "/flow_bench_P.csv " +
+                              kData + "/flow_bench_N.csv --json --plot " + plots + " -o " +
+                              (dir / "model.json").string() + " 2>/dev/null)");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);  // throws unless stdout is one object
+  EXPECT_EQ(j.at("status"), "converged");
+  EXPECT_EQ(j.at("fit").at("logs").size(), 1u);
+  EXPECT_TRUE(j.at("box").contains("psi_rel"));
+  std::vector<std::string> names;
+  for (const auto& png : j.at("plots")) {
+    const std::filesystem::path path = png.get<std::string>();
+    EXPECT_GT(std::filesystem::file_size(path), 5000u) << path;
+    names.push_back(path.filename().string());
+  }
+  EXPECT_THAT(names, ::testing::UnorderedElementsAre("log1_pressures.png", "log1_residuals.png",
+                                                     "flow_P.png", "flow_N.png"));
 }
 
 TEST(IdentifyCommand, BadLogExitsTwoNamingFileAndLine) {
