@@ -11,25 +11,14 @@
 
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/log_io.hpp"
+#include "support/run_command.hpp"
 
 namespace {
 
 using ::testing::HasSubstr;
 
-struct Output {
-  int exit_code;
-  std::string out;  // stdout and stderr together
-};
-
-Output RunCommand(const std::string& command) {
-  const std::string full = command + " 2>&1";
-  FILE* pipe = popen(full.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using pneumo::test::Output;
+using pneumo::test::RunCommand;
 
 const std::string kPneumo = PNEUMO_BINARY_DIR "/apps/pneumo";
 const std::string kRig = PNEUMO_BINARY_DIR "/apps/pneumo-rig";

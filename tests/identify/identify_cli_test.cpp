@@ -1,7 +1,6 @@
 // `pneumo identify` as a user runs it: the written model reads back and carries its fit and
 // provenance; a bad log is exit 2 naming the file and line; data without excitation is a
 // non-zero exit with the reason and no model written.
-#include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
@@ -16,26 +15,14 @@
 
 #include "pneumo/identify/report.hpp"
 #include "pneumo/model/json_io.hpp"
+#include "support/run_command.hpp"
 
 namespace {
 
 using ::testing::HasSubstr;
 
-struct Output {
-  int exit_code;
-  std::string out;  // stdout and stderr together
-};
-
-Output RunCommand(const std::string& command) {
-  const std::string full = command + " 2>&1";
-  FILE* pipe = popen(full.c_str(), "r");
-  if (pipe == nullptr) return {-1, "popen failed"};
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe)) out += buffer.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using pneumo::test::Output;
+using pneumo::test::RunCommand;
 
 const std::string kPneumo = PNEUMO_BINARY_DIR "/apps/pneumo";
 const std::string kData = PNEUMO_SOURCE_DIR "/data";

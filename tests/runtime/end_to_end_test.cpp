@@ -14,6 +14,7 @@
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/log_io.hpp"
 #include "runtime/runtime_test_support.hpp"
+#include "support/run_command.hpp"
 
 namespace {
 
@@ -22,24 +23,9 @@ using ::testing::HasSubstr;
 const std::string kRun = PNEUMO_BINARY_DIR "/apps/pneumo-run";
 const std::string kRig = PNEUMO_BINARY_DIR "/apps/pneumo-rig";
 
-struct Output {
-  int exit_code;
-  std::string out;  // stdout and stderr together
-};
-
-std::string ReadAll(FILE* pipe) {
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
-  return out;
-}
-
-Output RunCommand(const std::string& command) {
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  std::string out = ReadAll(pipe);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using pneumo::test::Output;
+using pneumo::test::ReadAll;
+using pneumo::test::RunCommand;
 
 // A `pneumo-rig serve` on an ephemeral port, for one session.
 class Server {
