@@ -182,12 +182,23 @@ EquationErrorResult FitEquationError(const std::vector<PreparedLog>& logs,
       for (const auto& f : fn[c]) total[c] += f;
     total_rows = total[0].rows + total[1].rows;
     if (dmin == dmax) break;  // nothing to choose
+    // Each fold is fitted as the final model is: its logs' rows and the whole bench, weighted
+    // as below (the bench is static and always there; without it a fold's flows extrapolate
+    // freely outside the pressures it saw, and the score says more about that than the degree).
+    if (!bench.empty()) {
+      const Solved all = Solve(total);
+      const double rms = std::sqrt((Rss(total[0], all.beta[0], all.k) + Rss(total[1], all.beta[1], all.k)) /
+                                   std::max(total_rows, 1.0));
+      build(degree, fn, bn, rms);
+    }
     const Scaling s = MakeScaling(initial, u_scale_V, degree);
     const int n = degree + 1;
     double test_sse = 0.0, test_count = 0.0;
     std::vector<double> sim_P, sim_N;
     for (int f = 0; f < folds; ++f) {
-      const Normal train[2] = {total[0] - fn[0][f], total[1] - fn[1][f]};
+      Normal train[2] = {total[0] - fn[0][f], total[1] - fn[1][f]};
+      if (!bench.empty())
+        for (int c = 0; c < 2; ++c) train[c] += bn[c];
       const Solved sol = Solve(train);
       Parameters p = ParametersOf(initial, s, logs.size());
       p.k = sol.k;

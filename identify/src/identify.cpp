@@ -27,6 +27,32 @@ std::vector<double> priors_of(const std::vector<PreparedLog>& logs) {
   return out;
 }
 
+// The bench's own scatter: along each input level, sorted by pressure, every inner point against
+// the chord of its neighbours; the residual is noise plus curvature, and the median (MAD) keeps
+// the few points where the characteristic bends hard (near supply) from counting as noise.
+// Fewer than 8 such points: `fallback`.
+double BenchNoiseSigma(const model::FlowMeasurements& flow, double fallback) {
+  std::vector<std::size_t> order(flow.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return flow.u_V[a] != flow.u_V[b] ? flow.u_V[a] < flow.u_V[b] : flow.p_Pa[a] < flow.p_Pa[b];
+  });
+  std::vector<double> scaled;
+  for (std::size_t k = 1; k + 1 < order.size(); ++k) {
+    const std::size_t a = order[k - 1], i = order[k], b = order[k + 1];
+    if (flow.u_V[a] != flow.u_V[i] || flow.u_V[b] != flow.u_V[i]) continue;
+    const double span = flow.p_Pa[b] - flow.p_Pa[a];
+    if (!(span > 0.0)) continue;
+    const double wa = (flow.p_Pa[b] - flow.p_Pa[i]) / span, wb = 1.0 - wa;
+    const double r = flow.qm_kg_per_s[i] - wa * flow.qm_kg_per_s[a] - wb * flow.qm_kg_per_s[b];
+    scaled.push_back(std::abs(r) / std::sqrt(1.0 + wa * wa + wb * wb));  // white noise: sigma
+  }
+  if (scaled.size() < 8) return fallback;
+  std::nth_element(scaled.begin(), scaled.begin() + static_cast<std::ptrdiff_t>(scaled.size() / 2),
+                   scaled.end());
+  return 1.4826 * scaled[scaled.size() / 2];
+}
+
 std::vector<detail::BenchData> BenchOf(const std::vector<NamedFlow>& flows,
                                        const model::Model& initial, const IdentifyOptions& options,
                                        std::string* problem) {
@@ -46,13 +72,16 @@ std::vector<detail::BenchData> BenchOf(const std::vector<NamedFlow>& flows,
     }
     double qmax = 0.0;
     for (double q : f.flow.qm_kg_per_s) qmax = std::max(qmax, std::abs(q));
+    const double sigma = options.flow_bench_rel_sigma > 0.0
+                             ? options.flow_bench_rel_sigma * qmax
+                             : BenchNoiseSigma(f.flow, 0.01 * qmax);
     for (int c = 0; c < 2; ++c) {
       if (f.chamber == FlowChamber::kP && c == 1) continue;
       if (f.chamber == FlowChamber::kN && c == 0) continue;
       detail::BenchData b;
       b.chamber = c;
       b.w_V = f.flow.u_V, b.p_Pa = f.flow.p_Pa, b.qm_kg_per_s = f.flow.qm_kg_per_s;
-      b.sigma_kg_per_s = std::max(options.flow_bench_rel_sigma * qmax, 1e-12);
+      b.sigma_kg_per_s = std::max(sigma, 1e-12);
       out.push_back(std::move(b));
     }
   }

@@ -68,10 +68,8 @@ std::unique_ptr<RigCase> LargeRigCase() {
   return c;
 }
 
-enum class ClaimStaticFlowN { kYes, kNo };
-
 // Every claim of the issue on one case, each measured value printed.
-void CheckRecovery(const RigCase& c, const char* tag, ClaimStaticFlowN claim_n) {
+void CheckRecovery(const RigCase& c, const char* tag) {
   const IdentifyResult& r = c.result;
   ASSERT_TRUE(r.ok()) << ToString(r.status) << ": " << r.message;
   std::printf("[%s] %s; %d iterations, %.2f s solve; CV RMS by degree:", tag, r.message.c_str(),
@@ -116,9 +114,7 @@ void CheckRecovery(const RigCase& c, const char* tag, ClaimStaticFlowN claim_n) 
                 "(%.2f %% over all visited, to %.3g bar)\n",
                 tag, name, 100.0 * err, below_supply.lo_Pa / 1e5, below_supply.hi_Pa / 1e5,
                 100.0 * err_all, visited.hi_Pa / 1e5);
-    if (ch == rig::Chamber::kP || claim_n == ClaimStaticFlowN::kYes) {
-      EXPECT_LT(err, 0.05) << "static flow of chamber " << name;
-    }
+    EXPECT_LT(err, 0.05) << "static flow of chamber " << name;
   }
 
   // The box's dry friction must hold the rig's own Stribeck friction at the speeds the carriage
@@ -158,25 +154,16 @@ void CheckRecovery(const RigCase& c, const char* tag, ClaimStaticFlowN claim_n) 
   EXPECT_GT(fit.p_N_fit_percent, reference.p_N_fit_percent - 3.0);
 }
 
-// Chamber N's static flow is not claimed here: measured 19 % (32/20 mm rig, degree 3 chosen) and
-// 10 % (50/25 mm rig) of max |q| below the supply pressure, the error sitting between 6 and 7 bar
-// where the rig's filling flow falls steeply to zero (subsonic ISO 6358 branch) and one
-// polynomial of the chosen degree, also held by the bench points down to 1.1 bar, cannot bend
-// that fast. The DISABLED tests below state the claim; they fail today.
-TEST(IdentifyVirtualRig, RecoversMassKFrictionAndChamberPFlowWithinTheIssuesTolerances) {
-  CheckRecovery(*DefaultRigCase(), "32/20 mm rig", ClaimStaticFlowN::kNo);
+// Every claim, both chambers' static flow included. Measured: chamber N within 2.6 % (32/20 mm)
+// and 2.1 % (50/25 mm) of max |q| below supply, degree 5 chosen. It was 10-19 % while the degree
+// was cross-validated on folds fitted without the bench (their flows extrapolated freely and the
+// score favoured degree 3) and the bench was weighted by a guessed 1 % instead of its own scatter.
+TEST(IdentifyVirtualRig, RecoversMassKFrictionAndStaticFlowWithinTheIssuesTolerances) {
+  CheckRecovery(*DefaultRigCase(), "32/20 mm rig");
 }
 
 TEST(IdentifyVirtualRig, RecoversALargerRigFromItsOwnDataWithAMassPriorThirtyPercentOff) {
-  CheckRecovery(*LargeRigCase(), "50/25 mm rig", ClaimStaticFlowN::kNo);
-}
-
-TEST(IdentifyVirtualRig, DISABLED_StaticFlowOfBothChambersWithinFivePercent) {
-  CheckRecovery(*DefaultRigCase(), "32/20 mm rig", ClaimStaticFlowN::kYes);
-}
-
-TEST(IdentifyVirtualRig, DISABLED_LargerRigStaticFlowOfBothChambersWithinFivePercent) {
-  CheckRecovery(*LargeRigCase(), "50/25 mm rig", ClaimStaticFlowN::kYes);
+  CheckRecovery(*LargeRigCase(), "50/25 mm rig");
 }
 
 // Without a flow bench the box comes from the logs alone, and must still hold the fit's real

@@ -78,7 +78,9 @@ struct IdentifyOptions {
   double huber_threshold{2.5};        // in units of each channel's residual scale
   double mass_prior_rel{0.5};         // relative sd of the mass prior
   double sliding_velocity_fraction{0.1};
-  double flow_bench_rel_sigma{0.01};  // bench accuracy, relative to the file's largest |qm|
+  // Bench accuracy relative to the file's largest |qm|; 0: estimated from the bench's own scatter
+  // (1 % when it has too few points per input for that).
+  double flow_bench_rel_sigma{0.0};
   int max_iterations{60};
   double function_tolerance{1e-7};  // Ceres: stop when |d cost| / cost falls below this
   int num_threads{2};
