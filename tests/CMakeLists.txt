@@ -46,7 +46,11 @@ if(TARGET pneumo_runtime_tests)
   add_dependencies(pneumo_runtime_tests pneumo-run pneumo-rig)
 endif()
 
-# The identify CLI smoke tests run `pneumo identify`.
+# The identify CLI smoke tests run `pneumo identify`; other identify tests check private pieces
+# (the analytic segment Jacobian against Ceres' autodiff).
 if(TARGET pneumo_identify_tests)
   add_dependencies(pneumo_identify_tests pneumo)
+  find_package(Ceres REQUIRED)
+  target_include_directories(pneumo_identify_tests PRIVATE ${PROJECT_SOURCE_DIR}/identify/src)
+  target_link_libraries(pneumo_identify_tests PRIVATE Ceres::ceres)
 endif()

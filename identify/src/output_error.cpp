@@ -7,32 +7,20 @@
 #include <cstdlib>
 
 #include "output_error_impl.hpp"
+#include "segment_jacobian.hpp"
 #include "signals.hpp"
 #include "simulate.hpp"
 
 namespace pneumo::identify::detail {
 namespace {
 
-// Jet widths of the dynamic autodiff. A segment's residuals and Jacobian come from one pass of
-// the functor when its active parameters fit the width: a sliding segment has up to 38 of them
-// at flow degree 3 and 50 at degree 5 with free dead volumes; narrower jets are cheaper.
-constexpr int kStride = 40;
-constexpr int kWideStride = 50;
+// Jet width of the flow-shape and bench costs: one chamber's 3 (degree + 1) coefficients.
+constexpr int kFlowStride = 3 * kMaxCoefficients;
 constexpr double kContinuityWeight = 10;  // continuity residual per channel scale
 constexpr double kShapeWeight = 1.0e4;    // flow-shape penalty per unit of q / q_scale
 // A polynomial cannot follow the flat choked part of the characteristic exactly: slopes of q up
 // to 5 % of q_scale per unit z (half the pressure range) are tolerated.
 constexpr double kSlopeTolerance = 0.05;
-
-// The segment's cost function with the narrowest jet that holds its active parameters.
-template <int Stride>
-ceres::CostFunction* MakeSegmentFunction(SegmentCost* functor, const std::vector<int>& sizes) {
-  auto* cost = new ceres::DynamicAutoDiffCostFunction<SegmentCost, Stride>(functor);
-  for (int size : sizes) cost->AddParameterBlock(size);
-  cost->SetNumResiduals(functor->num_residuals());
-  return cost;
-}
-
 
 }  // namespace
 
@@ -144,11 +132,8 @@ OutputErrorFit::OutputErrorFit(const std::vector<PreparedLog>& logs,
       sizes.push_back(im.segments[seg.next].state_size());
       blocks.push_back(im.states[seg.next].data());
     }
-    int active = 0;
-    for (std::size_t b = 0; b < sizes.size(); ++b)
-      if (b != 4 || options.free_dead_volumes) active += sizes[b];
-    ceres::CostFunction* cost = active <= kStride ? MakeSegmentFunction<kStride>(functor, sizes)
-                                                  : MakeSegmentFunction<kWideStride>(functor, sizes);
+    // Analytic sensitivities: autodiff of the RK4 steps costs about ten times as much.
+    ceres::CostFunction* cost = new SegmentJacobianCost(functor, sizes);
     problem.AddResidualBlock(cost, nullptr, blocks);
   }
 
@@ -164,7 +149,7 @@ OutputErrorFit::OutputErrorFit(const std::vector<PreparedLog>& logs,
         for (double p : b.p_Pa) lo = std::min(lo, p), hi = std::max(hi, p);
     auto* shape = new FlowShapeCost{s->degree, {}, kShapeWeight, kSlopeTolerance};
     for (int i = 0; i <= 20; ++i) shape->z.push_back(s->z(lo + (hi - lo) * i / 20.0));
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<FlowShapeCost, kStride>(shape);
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<FlowShapeCost, kFlowStride>(shape);
     cost->AddParameterBlock(int(P.flow[c].size()));
     cost->SetNumResiduals(shape->num_residuals());
     problem.AddResidualBlock(cost, nullptr, P.flow[c].data());
@@ -176,7 +161,7 @@ OutputErrorFit::OutputErrorFit(const std::vector<PreparedLog>& logs,
       f->z.push_back(s->z(b.p_Pa[i]));
       f->qm_normalized.push_back(b.qm_kg_per_s[i] / s->q_scale_kg_per_s);
     }
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<FlowBenchCost, kStride>(f);
+    auto* cost = new ceres::DynamicAutoDiffCostFunction<FlowBenchCost, kFlowStride>(f);
     cost->AddParameterBlock(int(P.flow[b.chamber].size()));
     cost->SetNumResiduals(f->num_residuals());
     problem.AddResidualBlock(cost, nullptr, P.flow[b.chamber].data());
