@@ -55,8 +55,9 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
   fit["parameters"] = params;
   fit["parameters_note"] =
       "flow coefficients *_z<j> are in the basis z^j, z = (p - p_mid) / p_half over "
-      "[exhaust, supply], in kg/s (phi) or kg/s/V (psi); std from ceres::Covariance scaled by the "
-      "residual variance factor";
+      "[exhaust, supply], in kg/s (phi) or kg/s/V (psi); std from the inverse of the shared "
+      "parameters' information (segment states marginalized) scaled by the residual variance "
+      "factor";
   nlohmann::json corr = nlohmann::json::array();
   for (const auto& c : r.correlations) corr.push_back({{"a", c.a}, {"b", c.b}, {"rho", c.rho}});
   fit["strong_correlations"] = corr;

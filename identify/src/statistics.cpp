@@ -1,6 +1,6 @@
-// Parameter statistics of the output-error fit: ceres::Covariance for the standard deviations,
-// and the Schur-reduced information of the shared parameters (segment states eliminated) for the
-// condition number and the poorly identifiable directions.
+// Parameter statistics of the output-error fit: the Schur-reduced information of the shared
+// parameters (segment states eliminated) for the condition number, the poorly identifiable
+// directions and, inverted, the covariance.
 #include <cmath>
 #include <limits>
 
@@ -32,21 +32,29 @@ Statistics OutputErrorFit::ComputeStatistics() const {
   double cost = 0.0;
   ceres::CRSMatrix crs;
   im.problem.Evaluate(eo, &cost, nullptr, nullptr, &crs);
+  // The shared columns are dense (every segment touches them), the states' sparse: a dense
+  // J_g^T J_g and sparse products for the rest avoid a sparse product over the dense part.
+  const int ns = crs.num_cols - ng;
+  Eigen::MatrixXd Jg = Eigen::MatrixXd::Zero(crs.num_rows, ng);
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(crs.values.size());
   for (int r = 0; r < crs.num_rows; ++r)
-    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k)
-      triplets.emplace_back(r, crs.cols[k], crs.values[k]);
-  Eigen::SparseMatrix<double> J(crs.num_rows, crs.num_cols);
-  J.setFromTriplets(triplets.begin(), triplets.end());
-  const int ns = crs.num_cols - ng;
-  const Eigen::SparseMatrix<double> H = (J.transpose() * J).pruned();
-  Eigen::MatrixXd S = Eigen::MatrixXd(H.topLeftCorner(ng, ng));
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) {
+      if (crs.cols[k] < ng)
+        Jg(r, crs.cols[k]) = crs.values[k];
+      else
+        triplets.emplace_back(r, crs.cols[k] - ng, crs.values[k]);
+    }
+  bool reduced = true;
+  Eigen::MatrixXd S = Jg.transpose() * Jg;
   if (ns > 0) {
-    const Eigen::SparseMatrix<double> Hss = H.bottomRightCorner(ns, ns);
-    const Eigen::MatrixXd Hsg = Eigen::MatrixXd(H.bottomLeftCorner(ns, ng));
+    Eigen::SparseMatrix<double> Js(crs.num_rows, ns);
+    Js.setFromTriplets(triplets.begin(), triplets.end());
+    const Eigen::SparseMatrix<double> Hss = (Js.transpose() * Js).pruned();
+    const Eigen::MatrixXd Hsg = Js.transpose() * Jg;
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(Hss);
-    if (ldlt.info() == Eigen::Success) S -= Hsg.transpose() * ldlt.solve(Hsg);
+    reduced = ldlt.info() == Eigen::Success;
+    if (reduced) S -= Hsg.transpose() * ldlt.solve(Hsg);
   }
   const int m = crs.num_rows;
   const int n_total = crs.num_cols;
@@ -77,21 +85,16 @@ Statistics OutputErrorFit::ComputeStatistics() const {
     st.message = "covariance not computed (option)";
     return st;
   }
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::SPARSE_QR;
-  co.num_threads = std::max(1, im.options.num_threads);
-  ceres::Covariance covariance(co);
-  std::vector<const double*> cshared(shared.begin(), shared.end());
-  if (!st.weak.empty() || !covariance.Compute(cshared, &im.problem)) {
-    st.message = "the problem is rank deficient: ceres::Covariance could not invert the "
-                 "information of the shared parameters";
+  // The covariance of the shared parameters is the inverse of their reduced information (the
+  // segment states marginalized), i.e. what ceres::Covariance returns, from the eigen-analysis
+  // above instead of a sparse QR of the whole Jacobian.
+  if (!st.weak.empty() || !reduced) {
+    st.message = "the problem is rank deficient: the information of the shared parameters "
+                 "could not be inverted";
     return st;
   }
-  Eigen::MatrixXd C(ng, ng);
-  if (!covariance.GetCovarianceMatrix(cshared, C.data())) {
-    st.message = "ceres::Covariance: GetCovarianceMatrix failed";
-    return st;
-  }
+  const Eigen::MatrixXd Vs = inv_d.asDiagonal() * eig.eigenvectors();
+  Eigen::MatrixXd C = Vs * lambda.cwiseInverse().asDiagonal() * Vs.transpose();
   C = 0.5 * (C + C.transpose()).eval();  // column- vs row-major makes no difference: symmetric
   C *= st.variance_factor;
   for (int i = 0; i < ng; ++i) st.std_dev[i] = std::sqrt(std::max(C(i, i), 0.0));

@@ -25,8 +25,9 @@
 //     4-state model with F_f = F_dry sgn(v); the other intervals (stuck, reversing, creeping,
 //     at an end stop) get the pressure equations only, driven by the measured y and v. So the
 //     fit sees exactly the model's Coulomb law where it is defined and no friction guess near v=0.
-//  4. Statistics: ceres::Covariance of the shared parameters (scaled by the residual variance),
-//     an eigen-analysis of the Schur-reduced information for poorly identifiable directions,
+//  4. Statistics: an eigen-analysis of the Schur-reduced information of the shared parameters
+//     for poorly identifiable directions and, inverted, their covariance (the same as
+//     ceres::Covariance's, scaled by the residual variance),
 //     per-log fit figures, a data-derived uncertainty box.
 #pragma once
 
