@@ -71,6 +71,21 @@ TEST(ModelPlant, DryFrictionHoldsTheCarriageBelowBreakaway) {
   EXPECT_EQ(plant.motion(), Motion::kForward);
 }
 
+// Breakaway barely reached while the valve empties P: the carriage starts to slide from rest and
+// stops again within the step. The step must still advance (it once was cut to zero length over
+// and over, freezing the pressures for the whole sample).
+TEST(ModelPlant, BreakawayThatStopsWithinTheStepStillAdvancesThePressures) {
+  const Model m = test::PaperModel();
+  ModelPlant plant(m, Ideal(1e-3));
+  const double pN = 5.0e5, pP = (20.0 + 1e-3 + 31.4 + 4.9009e-4 * pN) / 8.0425e-4;
+  plant.set_state(State{pP, pN, 0.0, 0.01}, Motion::kStuck);
+  plant.Advance(-10.0, 0.004);
+  EXPECT_LT(plant.true_state().p_P_Pa, pP - 1000.0);
+  EXPECT_GT(plant.true_state().p_N_Pa, pN + 1000.0);
+  EXPECT_NEAR(plant.true_state().y_m, 0.01, 1e-6);
+  EXPECT_EQ(plant.motion(), Motion::kStuck);
+}
+
 TEST(ModelPlant, SlidingCarriageComesToRestAndSticks) {
   Model m = test::PaperModel();
   for (ChamberFlow* c : {&m.flow.P, &m.flow.N}) c->phi_kg_per_s = {0.0};

@@ -95,11 +95,21 @@ void IntegrateStickSlip(const System& sys, double duration_s, double max_step_s,
           stop = next.y_m > hi ? hi : lo;
           theta_stop = std::clamp((stop - x->y_m) / (next.y_m - x->y_m), 0.0, 1.0);
         }
+        bool stays_stuck = false;
         if (reversed) {
           // Regula falsi on v over the step: two refinements put the crossing within O(h^3).
           double a = 0.0, va = x->v_m_s, b = 1.0, vb = next.v_m_s;
-          theta_reverse = a + (b - a) * va / (va - vb);
-          for (int it = 0; it < 2 && h * theta_reverse > kMinStep; ++it) {
+          // Sliding from rest (just broken away): v = 0 at the start is not the crossing sought,
+          // which is v's return to 0 after it took the sliding sign; bracket that from inside
+          // the step (else the step would be cut to zero length again and again).
+          for (double t = 0.5; va * direction <= 0.0 && t * h > kMinStep; t *= 0.5) {
+            const double v = Rk4Step(sys, *x, h * t, *motion).v_m_s;
+            if (v * direction > 0.0) a = t, va = v;
+            else b = t, vb = v;
+          }
+          stays_stuck = va * direction <= 0.0;  // it cannot move at all: a stuck step
+          theta_reverse = stays_stuck ? 1.0 : a + (b - a) * va / (va - vb);
+          for (int it = 0; !stays_stuck && it < 2 && h * theta_reverse > kMinStep; ++it) {
             const double v = Rk4Step(sys, *x, h * theta_reverse, *motion).v_m_s;
             if (v * direction > 0.0) a = theta_reverse, va = v;
             else b = theta_reverse, vb = v;
@@ -107,7 +117,10 @@ void IntegrateStickSlip(const System& sys, double duration_s, double max_step_s,
           }
           theta_reverse = std::clamp(theta_reverse, 0.0, 1.0);
         }
-        if (past_stop || reversed) {
+        if (stays_stuck) {
+          next = Rk4Step(sys, *x, h, Motion::kStuck);
+          *motion = Motion::kStuck;
+        } else if (past_stop || reversed) {
           const bool stop_first = theta_stop <= theta_reverse;
           h *= stop_first ? theta_stop : theta_reverse;
           next = h > kMinStep ? Rk4Step(sys, *x, h, *motion) : *x;
