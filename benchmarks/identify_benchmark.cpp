@@ -1,7 +1,7 @@
 // pneumo identify on one 60 s virtual-rig log at 4 ms (15 000 samples) with the flow bench of
 // both valves: equation error, degree selection, the multiple-shooting output-error fit,
 // covariance and fit figures. Target (issue 3): under 2 s wall on the CI machine (measured
-// 1.4 s on two threads of the 2-core machine).
+// 1.2 s on two threads of the 2-core machine).
 #include <benchmark/benchmark.h>
 
 #include "pneumo/identify/identify.hpp"

@@ -32,6 +32,24 @@ struct PreparedLog {
   double p_P_min{}, p_P_max{}, p_N_min{}, p_N_max{};
 };
 
+// y and v at theta in [0, 1] of the interval from sample i to i + 1, for the pressure equations
+// driven by the measurements: the cubic Hermite of y with the slopes v, and its derivative. So
+// v = dy/dt inside the interval, and a velocity that bends within it (stick-slip, reversals) is
+// followed to third order, where linear interpolation of v would miss its curvature.
+struct DrivenMotion {
+  double y_m{}, v_m_s{};
+};
+inline DrivenMotion DrivenMotionAt(const PreparedLog& log, std::size_t i, double theta) {
+  const double h = log.log->t_s[i + 1] - log.log->t_s[i];
+  const double y0 = log.log->y_m[i], y1 = log.log->y_m[i + 1];
+  const double m0 = h * log.v[i], m1 = h * log.v[i + 1];
+  const double t = theta, t2 = t * t, t3 = t2 * t;
+  const double y = (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (3 * t2 - 2 * t3) * y1 +
+                   (t3 - t2) * m1;
+  const double dy = (6 * t2 - 6 * t) * (y0 - y1) + (3 * t2 - 4 * t + 1) * m0 + (3 * t2 - 2 * t) * m1;
+  return {y, dy / h};
+}
+
 PreparedLog Prepare(const NamedLog& log, const model::Model& initial,
                     const IdentifyOptions& options);
 

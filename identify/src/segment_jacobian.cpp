@@ -206,8 +206,6 @@ bool SegmentJacobianCost::Evaluate(double const* const* p, double* residuals,
     const int sub = (*f.substeps)[i];
     const double hs = h / sub;
     const double u = L.u_V[i];
-    const double v0 = f.log->v[i], dv = f.log->v[i + 1] - f.log->v[i];
-    const double y0 = L.y_m[i], dy = L.y_m[i + 1] - L.y_m[i];
     for (int q = 0; q < sub; ++q) {
       const double theta[4] = {double(q) / sub, (q + 0.5) / sub, (q + 0.5) / sub,
                                double(q + 1) / sub};
@@ -220,8 +218,10 @@ bool SegmentJacobianCost::Evaluate(double const* const* p, double* residuals,
         if (jac && st > 0)
           for (int c = 0; c < d; ++c)
             for (int j = 0; j < W; ++j) Ss[c][j] = S[c][j] + c_stage[st] * K[c][j];
-        Rate(m, lay, sliding, u, xs, v0 + theta[st] * dv, y0 + theta[st] * dy,
-             jac ? (st == 0 ? S : Ss) : nullptr, k, jac ? K : nullptr);
+        const DrivenMotion mo =
+            sliding ? DrivenMotion{} : DrivenMotionAt(*f.log, std::size_t(i), theta[st]);
+        Rate(m, lay, sliding, u, xs, mo.v_m_s, mo.y_m, jac ? (st == 0 ? S : Ss) : nullptr, k,
+             jac ? K : nullptr);
         for (int c = 0; c < d; ++c) kacc[c] += w_stage[st] * k[c];
         if (jac)
           for (int c = 0; c < d; ++c) {

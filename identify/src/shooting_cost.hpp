@@ -114,12 +114,13 @@ struct SegmentCost {
       const int sub = (*substeps)[i];
       const double hs = h / sub;
       const T u(L.u_V[i]);
-      // Slow intervals: the pressure equations driven by the measured y and v (linear in time).
+      // Slow intervals: the pressure equations driven by the measured y and v.
       auto rate = [&](const model::StateT<T>& xs, double theta) {
         if (sliding) return model::Derivative(a, u, xs, friction);
         model::StateT<T> driven = xs;
-        driven.v_m_s = T(log->v[i] + theta * (log->v[i + 1] - log->v[i]));
-        driven.y_m = T(L.y_m[i] + theta * (L.y_m[i + 1] - L.y_m[i]));
+        const DrivenMotion mo = DrivenMotionAt(*log, std::size_t(i), theta);
+        driven.v_m_s = T(mo.v_m_s);
+        driven.y_m = T(mo.y_m);
         model::StateT<T> d = model::Derivative(a, u, driven, T(0.0));
         d.v_m_s = T(0.0), d.y_m = T(0.0);
         return d;

@@ -58,11 +58,9 @@ void SimulateDrivenPressures(const model::Model& m, const PreparedLog& log, doub
     const int sub = substeps[i];
     const double hs = h / sub;
     auto rate = [&](const model::State& s, double theta) {
-      model::State d = model::Derivative(
-          a, L.u_V[i],
-          model::State{s.p_P_Pa, s.p_N_Pa, log.v[i] + theta * (log.v[i + 1] - log.v[i]),
-                       L.y_m[i] + theta * (L.y_m[i + 1] - L.y_m[i])},
-          0.0);
+      const DrivenMotion mo = DrivenMotionAt(log, i, theta);
+      model::State d =
+          model::Derivative(a, L.u_V[i], model::State{s.p_P_Pa, s.p_N_Pa, mo.v_m_s, mo.y_m}, 0.0);
       d.v_m_s = 0.0, d.y_m = 0.0;
       return d;
     };
@@ -92,9 +90,12 @@ double PositionPredictionFit(const model::Model& m, double mass_kg, const Prepar
   const double still = 0.25 * log.sliding_threshold_m_s;
   for (int i0 = 0; i0 + N < static_cast<int>(log.n); i0 += stride) {
     model::State x{L.p_P_Pa[i0], L.p_N_Pa[i0], log.v[i0], L.y_m[i0]};
-    model::Motion motion = x.v_m_s > still    ? model::Motion::kForward
-                           : x.v_m_s < -still ? model::Motion::kBackward
-                                              : model::Motion::kStuck;
+    // Nearly at rest, it is stuck only if friction can hold it: a carriage that has just broken
+    // away keeps its (small) velocity.
+    const bool held = std::abs(model::DriveForce(a, x)) <= m.mechanics.dry_friction_N;
+    model::Motion motion = model::Motion::kStuck;
+    if (x.v_m_s > still || (!held && x.v_m_s > 0.0)) motion = model::Motion::kForward;
+    if (x.v_m_s < -still || (!held && x.v_m_s < 0.0)) motion = model::Motion::kBackward;
     if (motion == model::Motion::kStuck) x.v_m_s = 0.0;
     for (int i = i0; i < i0 + N; ++i) {
       const model::ModelPlant::System sys{&a, m.mechanics.dry_friction_N, L.u_V[i],

@@ -13,13 +13,13 @@ std::vector<unsigned char> Substeps(const PreparedLog& log, const model::Model& 
                                     double max_step_s);
 
 // Pressures from the measured ones at the first sample, RK4 with steps <= step_s, u held over
-// each sample interval, y and v linear in time between samples.
+// each sample interval, y and v between samples from DrivenMotionAt.
 void SimulateDrivenPressures(const model::Model& m, const PreparedLog& log, double step_s,
                              std::vector<double>* p_P, std::vector<double>* p_N);
 
 // Fit % of y(t + horizon) predicted by the model with sticking Coulomb friction (the model as
-// synthesis and validation use it), started every horizon / 4 from the measured state, with the
-// log's u.
+// synthesis and validation use it), started every horizon / 4 from the measured state (stuck
+// when nearly at rest and friction holds it), with the log's u.
 double PositionPredictionFit(const model::Model& m, double mass_kg, const PreparedLog& log,
                              double horizon_s, double step_s);
 

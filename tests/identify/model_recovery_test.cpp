@@ -42,14 +42,12 @@ std::pair<double, double> Visited(const std::vector<NamedLog>& logs, bool chambe
   return {lo, hi};
 }
 
-// DISABLED: not reached. Measured (flow degree 5 forced, 17.7 s in Release, the same with
-// function_tolerance 1e-7 and 1e-10): k +0.11 %, masses -0.45 % / -0.03 %, b +0.72 %,
-// F_dry -0.70 %, flow error over the visited pressures 7.8 % (P) / 3.7 % (N) of max |q|,
-// p_P fit 97.07 %, y 0.2 s ahead 99.61 %. On noise-free data of the model itself this points at
-// a modelling difference between ModelPlant and the fit, not at noise: suspects are the
-// pressure-only ("slow") intervals driven by y, v interpolated linearly between samples, and the
-// flow-shape hinge penalties.
-TEST(IdentifyModelData, DISABLED_RecoversParametersToFourSignificantDigits) {
+// Measured (flow degree 5 forced, 0.3 s solve in Release, 18 iterations): k, masses, b and F_dry
+// within 1e-7 relative, flow error over the visited pressures 2e-7 (P) / 1.3e-6 (N) of max |q|,
+// p_P fit 100.000 %, y 0.2 s ahead 99.995 % / 99.94 %. (At 0.1-0.7 % before: the plant froze for
+// a whole sample when a breakaway stopped within its step, and the slow intervals' y, v were
+// interpolated linearly; with linear v, b and F_dry are still 1.5e-4 off.)
+TEST(IdentifyModelData, RecoversParametersToFourSignificantDigits) {
   model::Model truth = test::PaperModel();
   truth.gas.polytropic_k = 1.27;
   truth.mechanics = {30.0, 65.0, 24.0, 31.4};
