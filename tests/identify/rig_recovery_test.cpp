@@ -140,7 +140,7 @@ void CheckRecovery(const RigCase& c, const char* tag, ClaimStaticFlowN claim_n) 
 // 10 % (50/25 mm rig) of max |q| below the supply pressure, the error sitting between 6 and 7 bar
 // where the rig's filling flow falls steeply to zero (subsonic ISO 6358 branch) and one
 // polynomial of the chosen degree, also held by the bench points down to 1.1 bar, cannot bend
-// that fast. The DISABLED tests below state the claim; they fail today.
+// that fast. The DISABLED tests below state the claim; they fail today (see there for why).
 TEST(IdentifyVirtualRig, RecoversMassKFrictionAndChamberPFlowWithinTheIssuesTolerances) {
   CheckRecovery(*DefaultRigCase(), "32/20 mm rig", ClaimStaticFlowN::kNo);
 }
@@ -149,6 +149,17 @@ TEST(IdentifyVirtualRig, RecoversALargerRigFromItsOwnDataWithAMassPriorThirtyPer
   CheckRecovery(*LargeRigCase(), "50/25 mm rig", ClaimStaticFlowN::kNo);
 }
 
+// DISABLED: not reached. Measured on the 32/20 mm rig: 19.0 % (degree 3 chosen by CV), 18.3 %
+// (degree 4 forced), 16.8 % (degree 5 forced); 10.1 % on the 50/25 mm rig. The largest error is
+// the filling flow (w > 0) at p = p_s itself, which the rig takes to zero with an infinite slope
+// (subsonic ISO 6358 branch): at 6.7 bar the filling fit is within 1 %. Emptying near 7 bar is
+// 6-9 % low.
+// What the polynomial form of eq. 2 allows at all: a least-squares fit of the rig's true static
+// characteristic on a uniform grid of [4.35, 7] bar x w has max errors of 12 % / 8.6 % / 6.4 %
+// (degree 3 / 4 / 5), over [1.1, 7] bar (where the bench points also hold the polynomials)
+// 18 % / 13 % / 9.7 %; only a minimax (max-norm) fit of degree 4-5 confined to the visited
+// pressures gets under 5 % (about 4 %). Reaching the claim needs such a criterion on the flows
+// (or a flow form other than the polynomials of formats.md), not a better solve.
 TEST(IdentifyVirtualRig, DISABLED_StaticFlowOfBothChambersWithinFivePercent) {
   CheckRecovery(*DefaultRigCase(), "32/20 mm rig", ClaimStaticFlowN::kYes);
 }
