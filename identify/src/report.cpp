@@ -29,7 +29,8 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
   fit["message"] = r.message;
   fit["method"] =
       "equation error (Savitzky-Golay derivatives, linear least squares, 1-D search of k), then "
-      "output error in Ceres: multiple shooting, RK4 of eq. 1-4 in the residuals (autodiff), "
+      "output error in Ceres: multiple shooting, RK4 of eq. 1-4 in the residuals (Jacobian by its "
+      "forward sensitivities), "
       "continuity residuals, per-sample Huber loss, bounds and flow-shape penalties";
   fit["flow_degree"] = r.flow_degree;
   fit["degree_criterion"] =

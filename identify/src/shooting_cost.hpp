@@ -1,5 +1,6 @@
-// Ceres residuals of the output-error fit (private; included by output_error.cpp only, so the
-// autodiff templates are instantiated in one translation unit).
+// Ceres residuals of the output-error fit (private). SegmentCost's autodiff is the reference of
+// SegmentJacobianCost (segment_jacobian.hpp), which the fit uses; its double instance gives the
+// plain residuals for the scale estimates.
 #pragma once
 
 #include <array>

@@ -17,13 +17,14 @@
 //     `degree_tolerance` of the best degree's: each fold's equation-error flows drive the
 //     pressure equations (the log's u, y, v) over the whole log, scored on that fold's samples.
 //  3. Output error in Ceres: multiple shooting over segments of about `segment_length_s`; eq. 1-4
-//     integrated by RK4 inside the residual (autodiff), continuity residuals between segments,
-//     a Huber loss on every sample, bounds, psi >= 0 and dq/dp <= 0 penalties on a pressure grid
-//     over the visited range, flow-bench residuals when given. Friction is handled without
-//     smoothing: a sample interval where the velocity keeps one sign with |v| above
-//     `sliding_velocity_fraction` of the 95th percentile of |v| is "sliding" and gets the full
-//     4-state model with F_f = F_dry sgn(v); the other intervals (stuck, reversing, creeping,
-//     at an end stop) get the pressure equations only, driven by the measured y and v. So the
+//     integrated by RK4 inside the residual (Jacobian by forward sensitivities of the RK4
+//     steps), continuity residuals between segments, a Huber loss on every sample, bounds,
+//     psi >= 0 and dq/dp <= 0 penalties on a pressure grid over the visited range, flow-bench
+//     residuals when given. Friction is handled without smoothing: a sample interval where the
+//     velocity keeps one sign with |v| above `sliding_velocity_fraction` of the 95th percentile
+//     of |v| is "sliding" and gets the full 4-state model with F_f = F_dry sgn(v); the other
+//     intervals (stuck, reversing, creeping, at an end stop) get the pressure equations only,
+//     driven by the measured y and v (a cubic Hermite of y with slopes v). So the
 //     fit sees exactly the model's Coulomb law where it is defined and no friction guess near v=0.
 //  4. Statistics: an eigen-analysis of the Schur-reduced information of the shared parameters
 //     for poorly identifiable directions and, inverted, their covariance (the same as
