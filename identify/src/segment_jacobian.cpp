@@ -33,7 +33,7 @@ Layout LayoutOf(const SegmentCost& f) {
 // The segment's parameters as SI values, fixed for one evaluation.
 struct Model {
   int n{};
-  double k{}, R{}, S[2]{}, L{}, V0[2]{}, theta_V0[2]{};
+  double k{}, R{}, S[2]{}, L{}, V0[2]{};
   const double* theta_flow[2]{};
   double part_scale[3]{};
   double p_mid{}, inv_half{};
@@ -131,7 +131,6 @@ bool SegmentJacobianCost::Evaluate(double const* const* p, double* residuals,
   m.R = f.m->gas.r_J_per_kg_K * f.m->gas.temperature_K;
   m.S[0] = g.area_P_m2, m.S[1] = g.area_N_m2, m.L = g.stroke_m;
   for (int c = 0; c < 2; ++c) {
-    m.theta_V0[c] = p[4][c];
     m.V0[c] = p[4][c] * m.S[c] * m.L;
     m.theta_flow[c] = p[2 + c];
   }
@@ -241,12 +240,11 @@ bool SegmentJacobianCost::Evaluate(double const* const* p, double* residuals,
   if (f.next_size > 0) {
     const double* nx = p[next_block];
     const double w = f.continuity_weight;
-    const int comps[4] = {0, 1, 2, 3};  // p_P, p_N, v, y in both blocks
+    // p_P, p_N, v, y: the same order in both state blocks.
     const double scales[4] = {f.scale->p_Pa, f.scale->p_Pa, f.scale->v_m_s, f.scale->y_m};
-    for (int e = 0; e < f.next_size; ++e) {
-      const int c = comps[e];
-      residuals[row] = (x[c] - nx[c]) * (w / scales[e]);
-      if (jac) write_row(row, c, w / scales[e], -w / scales[e]);
+    for (int c = 0; c < f.next_size; ++c) {
+      residuals[row] = (x[c] - nx[c]) * (w / scales[c]);
+      if (jac) write_row(row, c, w / scales[c], -w / scales[c]);
       ++row;
     }
   }
