@@ -53,6 +53,7 @@ int RunIdentify(const IdentifyArgs& args) {
   }
   identify::IdentifyOptions options;
   options.free_dead_volumes = args.free_dead_volumes;
+  options.autodiff_segments = args.autodiff;
   options.flow_degree = args.flow_degree;
   options.segment_length_s = args.segment_length_s;
   options.num_threads = args.threads;
@@ -136,6 +137,8 @@ Command AddIdentifyCommand(CLI::App* app) {
   cmd->add_option("--validate-on", args->validate_on, "held-out pneumo.log/1 files")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--free-dead-volumes", args->free_dead_volumes, "estimate the dead volumes too");
+  cmd->add_flag("--autodiff", args->autodiff,
+                "segment Jacobians by Ceres autodiff (the reference) instead of the analytic sensitivities");
   cmd->add_option("--box-out", args->box_out, "write a data-derived pneumo.box/1");
   cmd->add_option("--plot", args->plot_dir, "write PNG plots (gnuplot) into this directory");
   cmd->add_flag("--json", args->json, "print the result as one JSON object");

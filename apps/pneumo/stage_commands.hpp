@@ -16,6 +16,7 @@ struct IdentifyArgs {
   std::vector<std::string> flows;
   std::vector<std::string> validate_on;
   bool free_dead_volumes{false};
+  bool autodiff{false};
   std::string box_out;
   std::string plot_dir;
   bool json{false};

@@ -354,6 +354,7 @@ IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& i
        {{"flow_degree", options.flow_degree}, {"max_flow_degree", options.max_flow_degree},
         {"degree_tolerance", options.degree_tolerance}, {"cv_folds", options.cv_folds},
         {"free_dead_volumes", options.free_dead_volumes},
+        {"autodiff_segments", options.autodiff_segments},
         {"segment_length_s", options.segment_length_s},
         {"integration_step_s", options.integration_step_s},
         {"huber_threshold", options.huber_threshold}, {"mass_prior_rel", options.mass_prior_rel},

@@ -16,6 +16,7 @@ namespace {
 
 // Jet width of the flow-shape and bench costs: one chamber's 3 (degree + 1) coefficients.
 constexpr int kFlowStride = 3 * kMaxCoefficients;
+constexpr int kSegmentStride = 16;  // jet width per pass of the autodiff reference
 constexpr double kContinuityWeight = 10;  // continuity residual per channel scale
 constexpr double kShapeWeight = 1.0e4;    // flow-shape penalty per unit of q / q_scale
 // A polynomial cannot follow the flat choked part of the characteristic exactly: slopes of q up
@@ -132,8 +133,17 @@ OutputErrorFit::OutputErrorFit(const std::vector<PreparedLog>& logs,
       sizes.push_back(im.segments[seg.next].state_size());
       blocks.push_back(im.states[seg.next].data());
     }
-    // Analytic sensitivities: autodiff of the RK4 steps costs about ten times as much.
-    ceres::CostFunction* cost = new SegmentJacobianCost(functor, sizes);
+    // Analytic sensitivities: autodiff of the RK4 steps costs about ten times as much; it stays
+    // available (`autodiff_segments`) as the reference. Either cost owns the functor.
+    ceres::CostFunction* cost = nullptr;
+    if (options.autodiff_segments) {
+      auto* autodiff = new ceres::DynamicAutoDiffCostFunction<SegmentCost, kSegmentStride>(functor);
+      for (int size : sizes) autodiff->AddParameterBlock(size);
+      autodiff->SetNumResiduals(functor->num_residuals());
+      cost = autodiff;
+    } else {
+      cost = new SegmentJacobianCost(functor, sizes);
+    }
     problem.AddResidualBlock(cost, nullptr, blocks);
   }
 

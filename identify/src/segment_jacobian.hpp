@@ -6,6 +6,7 @@
 // the plain residuals of the scale estimates).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <ceres/cost_function.h>
@@ -16,13 +17,14 @@ namespace pneumo::identify::detail {
 
 class SegmentJacobianCost final : public ceres::CostFunction {
  public:
-  // `sizes`: the parameter block sizes in SegmentCost's block order; `f` must outlive this.
+  // `sizes`: the parameter block sizes in SegmentCost's block order. Takes ownership of `f`, as
+  // Ceres' autodiff cost functions do of their functors.
   SegmentJacobianCost(const SegmentCost* f, const std::vector<int>& sizes);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
  private:
-  const SegmentCost* f_;
+  std::unique_ptr<const SegmentCost> f_;
 };
 
 }  // namespace pneumo::identify::detail

@@ -77,5 +77,27 @@ TEST(IdentifyModelData, RecoversParametersToFourSignificantDigits) {
   EXPECT_GT(r.logs[0].position_fit_percent, 99.9);
 }
 
+// The autodiff through eq. 1-4 stays available (--autodiff) and is the reference of the
+// analytic sensitivities the fit uses by default: both land on the same parameters.
+TEST(IdentifyModelData, AutodiffAndAnalyticSegmentJacobiansGiveTheSameFit) {
+  model::Model truth = test::PaperModel();
+  truth.mechanics = {30.0, 65.0, 24.0, 31.4};
+  const std::vector<NamedLog> logs = {{"light", test::ModelLog(truth, 2.0, 30.0 * 1.3, true, 1), ""}};
+  IdentifyOptions options;
+  options.flow_degree = 3;
+  options.compute_covariance = false;
+  const IdentifyResult analytic = Identify(logs, test::PaperModel(), {}, options);
+  options.autodiff_segments = true;
+  const IdentifyResult autodiff = Identify(logs, test::PaperModel(), {}, options);
+  ASSERT_TRUE(analytic.ok()) << analytic.message;
+  ASSERT_TRUE(autodiff.ok()) << autodiff.message;
+  EXPECT_NEAR(autodiff.model.gas.polytropic_k / analytic.model.gas.polytropic_k, 1.0, 1e-6);
+  EXPECT_NEAR(autodiff.logs[0].mass_kg / analytic.logs[0].mass_kg, 1.0, 1e-6);
+  EXPECT_NEAR(autodiff.model.mechanics.viscous_N_s_per_m / analytic.model.mechanics.viscous_N_s_per_m,
+              1.0, 1e-6);
+  EXPECT_NEAR(autodiff.model.mechanics.dry_friction_N / analytic.model.mechanics.dry_friction_N, 1.0,
+              1e-6);
+}
+
 }  // namespace
 }  // namespace pneumo::identify

@@ -83,6 +83,9 @@ struct IdentifyOptions {
   // Bench accuracy relative to the file's largest |qm|; 0: estimated from the bench's own scatter
   // (1 % when it has too few points per input for that).
   double flow_bench_rel_sigma{0.0};
+  // Segment residuals differentiated by Ceres' autodiff (jets through eq. 1-4 and the RK4 steps)
+  // instead of the analytic forward sensitivities: the same Jacobian, about ten times slower.
+  bool autodiff_segments{false};
   int max_iterations{60};
   double function_tolerance{1e-7};  // Ceres: stop when |d cost| / cost falls below this
   int num_threads{2};
