@@ -49,7 +49,7 @@ TEST(IdentifySegmentJacobian, MatchesAutodiffOnSlidingAndSlowSegments) {
       blocks.push_back(P.mass.data()), sizes.push_back(1);
     }
     blocks.push_back(x1.data()), sizes.push_back(int(x1.size()));
-    SegmentJacobianCost analytic(&f, sizes);
+    SegmentJacobianCost analytic(new SegmentCost(f), sizes);  // owns its copy
     ceres::DynamicAutoDiffCostFunction<SegmentCost, 64> autodiff(
         &f, ceres::DO_NOT_TAKE_OWNERSHIP);
     for (int size : sizes) autodiff.AddParameterBlock(size);
