@@ -1,6 +1,6 @@
 // Parameter statistics of the output-error fit: the Schur-reduced information of the shared
-// parameters (segment states eliminated) for the condition number, the poorly identifiable
-// directions and, inverted, the covariance.
+// parameters (segment states eliminated) for the condition number and the poorly identifiable
+// directions; the covariance from ceres::Covariance or, the same matrix, that information inverted.
 #include <cmath>
 #include <limits>
 
@@ -85,16 +85,31 @@ Statistics OutputErrorFit::ComputeStatistics() const {
     st.message = "covariance not computed (option)";
     return st;
   }
-  // The covariance of the shared parameters is the inverse of their reduced information (the
-  // segment states marginalized), i.e. what ceres::Covariance returns, from the eigen-analysis
-  // above instead of a sparse QR of the whole Jacobian.
   if (!st.weak.empty() || !reduced) {
     st.message = "the problem is rank deficient: the information of the shared parameters "
                  "could not be inverted";
     return st;
   }
-  const Eigen::MatrixXd Vs = inv_d.asDiagonal() * eig.eigenvectors();
-  Eigen::MatrixXd C = Vs * lambda.cwiseInverse().asDiagonal() * Vs.transpose();
+  // The covariance of the shared parameters with the segment states marginalized: by
+  // ceres::Covariance (sparse QR of the whole Jacobian), or as the inverse of the reduced
+  // information from the eigen-analysis above, the same matrix at a fraction of the cost.
+  Eigen::MatrixXd C(ng, ng);
+  if (im.options.ceres_covariance) {
+    ceres::Covariance::Options co;
+    co.algorithm_type = ceres::SPARSE_QR;
+    co.num_threads = std::max(1, im.options.num_threads);
+    ceres::Covariance covariance(co);
+    const std::vector<const double*> cshared(shared.begin(), shared.end());
+    if (!covariance.Compute(cshared, &im.problem) ||
+        !covariance.GetCovarianceMatrix(cshared, C.data())) {
+      st.message = "the problem is rank deficient: ceres::Covariance could not invert the "
+                   "information of the shared parameters";
+      return st;
+    }
+  } else {
+    const Eigen::MatrixXd Vs = inv_d.asDiagonal() * eig.eigenvectors();
+    C = Vs * lambda.cwiseInverse().asDiagonal() * Vs.transpose();
+  }
   C = 0.5 * (C + C.transpose()).eval();  // column- vs row-major makes no difference: symmetric
   C *= st.variance_factor;
   for (int i = 0; i < ng; ++i) st.std_dev[i] = std::sqrt(std::max(C(i, i), 0.0));

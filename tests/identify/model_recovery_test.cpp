@@ -99,5 +99,25 @@ TEST(IdentifyModelData, AutodiffAndAnalyticSegmentJacobiansGiveTheSameFit) {
               1e-6);
 }
 
+// ceres::Covariance and the inverted reduced information are the same covariance: the standard
+// deviations agree on a noisy log.
+TEST(IdentifyModelData, CeresCovarianceAndTheReducedInformationAgree) {
+  model::Model truth = test::PaperModel();
+  const std::vector<NamedLog> logs = {{"noisy", test::ModelLog(truth, 2.0, 32.0, false, 3), ""}};
+  IdentifyOptions options;
+  options.flow_degree = 3;
+  const IdentifyResult ceres_cov = Identify(logs, test::PaperModel(), {}, options);
+  options.ceres_covariance = false;
+  const IdentifyResult reduced = Identify(logs, test::PaperModel(), {}, options);
+  ASSERT_TRUE(ceres_cov.ok()) << ceres_cov.message;
+  ASSERT_TRUE(reduced.ok()) << reduced.message;
+  ASSERT_EQ(ceres_cov.parameters.size(), reduced.parameters.size());
+  for (std::size_t i = 0; i < reduced.parameters.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(ceres_cov.parameters[i].std_dev)) << ceres_cov.parameters[i].name;
+    EXPECT_NEAR(reduced.parameters[i].std_dev / ceres_cov.parameters[i].std_dev, 1.0, 1e-6)
+        << reduced.parameters[i].name;
+  }
+}
+
 }  // namespace
 }  // namespace pneumo::identify

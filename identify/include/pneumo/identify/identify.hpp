@@ -27,8 +27,8 @@
 //     driven by the measured y and v (a cubic Hermite of y with slopes v). So the
 //     fit sees exactly the model's Coulomb law where it is defined and no friction guess near v=0.
 //  4. Statistics: an eigen-analysis of the Schur-reduced information of the shared parameters
-//     for poorly identifiable directions and, inverted, their covariance (the same as
-//     ceres::Covariance's, scaled by the residual variance),
+//     for poorly identifiable directions; their covariance by ceres::Covariance (or, option,
+//     that information inverted: the same matrix), scaled by the residual variance,
 //     per-log fit figures, a data-derived uncertainty box.
 #pragma once
 
@@ -90,6 +90,9 @@ struct IdentifyOptions {
   double function_tolerance{1e-7};  // Ceres: stop when |d cost| / cost falls below this
   int num_threads{2};
   bool compute_covariance{true};
+  // Standard deviations by ceres::Covariance (sparse QR); false: the reduced information of the
+  // shared parameters inverted directly, the same matrix (tested) and cheaper.
+  bool ceres_covariance{true};
   double prediction_horizon_s{0.2};
   double correlation_threshold{0.95};
   std::size_t max_correlations{20};
