@@ -50,6 +50,21 @@ inline DrivenMotion DrivenMotionAt(const PreparedLog& log, std::size_t i, double
   return {y, dy / h};
 }
 
+// `sub` RK4 steps of hs across one sample interval; `rate(x, theta)` takes the position theta in
+// [0, 1] of the interval, so that it can follow the driven motion above.
+template <class X, class Rate>
+X Rk4AcrossInterval(X x, int sub, double hs, const Rate& rate) {
+  for (int q = 0; q < sub; ++q) {
+    const double t0 = double(q) / sub, tm = (q + 0.5) / sub, t1 = double(q + 1) / sub;
+    const auto k1 = rate(x, t0);
+    const auto k2 = rate(x + (0.5 * hs) * k1, tm);
+    const auto k3 = rate(x + (0.5 * hs) * k2, tm);
+    const auto k4 = rate(x + hs * k3, t1);
+    x = x + (hs / 6.0) * (k1 + (2.0 * k2) + (2.0 * k3) + k4);
+  }
+  return x;
+}
+
 PreparedLog Prepare(const NamedLog& log, const model::Model& initial,
                     const IdentifyOptions& options);
 

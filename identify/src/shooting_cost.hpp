@@ -126,14 +126,7 @@ struct SegmentCost {
         d.v_m_s = T(0.0), d.y_m = T(0.0);
         return d;
       };
-      for (int q = 0; q < sub; ++q) {
-        const double th0 = double(q) / sub, thm = (q + 0.5) / sub, th1 = double(q + 1) / sub;
-        const auto k1 = rate(x, th0);
-        const auto k2 = rate(x + (0.5 * hs) * k1, thm);
-        const auto k3 = rate(x + (0.5 * hs) * k2, thm);
-        const auto k4 = rate(x + hs * k3, th1);
-        x = x + (hs / 6.0) * (k1 + (2.0 * k2) + (2.0 * k3) + k4);
-      }
+      x = Rk4AcrossInterval(x, sub, hs, rate);
     }
     if (seg.measure_last) measure(seg.first + seg.intervals);
     if (next_size > 0) {

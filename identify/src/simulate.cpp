@@ -64,14 +64,7 @@ void SimulateDrivenPressures(const model::Model& m, const PreparedLog& log, doub
       d.v_m_s = 0.0, d.y_m = 0.0;
       return d;
     };
-    for (int q = 0; q < sub; ++q) {
-      const double t0 = double(q) / sub, tm = (q + 0.5) / sub, t1 = double(q + 1) / sub;
-      const auto k1 = rate(x, t0);
-      const auto k2 = rate(x + (0.5 * hs) * k1, tm);
-      const auto k3 = rate(x + (0.5 * hs) * k2, tm);
-      const auto k4 = rate(x + hs * k3, t1);
-      x = x + (hs / 6.0) * (k1 + (2.0 * k2) + (2.0 * k3) + k4);
-    }
+    x = Rk4AcrossInterval(x, sub, hs, rate);
     // A bad model may diverge: keep the figures finite (and bad) rather than NaN.
     x.p_P_Pa = std::isfinite(x.p_P_Pa) ? std::clamp(x.p_P_Pa, lo, hi) : hi;
     x.p_N_Pa = std::isfinite(x.p_N_Pa) ? std::clamp(x.p_N_Pa, lo, hi) : hi;
