@@ -12,6 +12,7 @@
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/log_io.hpp"
 #include "support/run_command.hpp"
+#include "support/test_dir.hpp"
 
 namespace {
 
@@ -24,13 +25,7 @@ const std::string kPneumo = PNEUMO_BINARY_DIR "/apps/pneumo";
 const std::string kRig = PNEUMO_BINARY_DIR "/apps/pneumo-rig";
 const std::string kData = PNEUMO_SOURCE_DIR "/data";
 
-std::filesystem::path TempDir() {
-  auto dir = std::filesystem::temp_directory_path() /
-             ("pneumo_cli_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-              "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path TempDir() { return pneumo::test::FreshTestDir("pneumo_cli"); }
 
 TEST(SimulateCommand, PrintsMetricsAsJsonForTheSampleGains) {
   const Output r = RunCommand(kPneumo + " simulate " + kData + "/gains_hand_tuned.json --json --seed 3");

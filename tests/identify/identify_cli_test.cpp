@@ -16,6 +16,7 @@
 #include "pneumo/identify/report.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "support/run_command.hpp"
+#include "support/test_dir.hpp"
 
 namespace {
 
@@ -27,14 +28,7 @@ using pneumo::test::RunCommand;
 const std::string kPneumo = PNEUMO_BINARY_DIR "/apps/pneumo";
 const std::string kData = PNEUMO_SOURCE_DIR "/data";
 
-std::filesystem::path TempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  auto dir = std::filesystem::temp_directory_path() /
-             (std::string("pneumo_identify_cli_") + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path TempDir() { return pneumo::test::FreshTestDir("pneumo_identify_cli"); }
 
 std::string ReadText(const std::filesystem::path& path) {
   std::ifstream in(path);

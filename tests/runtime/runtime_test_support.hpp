@@ -8,6 +8,7 @@
 
 #include "pneumo/model/gains.hpp"
 #include "support/paper_model.hpp"
+#include "support/test_dir.hpp"
 
 namespace pneumo::test {
 
@@ -28,13 +29,6 @@ inline model::Gains CertifiedGains() {
   return g;
 }
 
-inline std::filesystem::path TestDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  auto dir = std::filesystem::temp_directory_path() /
-             ("pneumo_runtime_" + std::string(info->test_suite_name()) + "_" + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+inline std::filesystem::path TestDir() { return FreshTestDir("pneumo_runtime"); }
 
 }  // namespace pneumo::test
