@@ -139,14 +139,10 @@ EquationErrorResult FitEquationError(const std::vector<PreparedLog>& logs,
   const int dmax = options.flow_degree > 0 ? options.flow_degree : options.max_flow_degree;
   result.cv_rms.assign(static_cast<std::size_t>(dmax), std::nan(""));
 
-  auto build = [&](int degree, std::vector<Normal> fold_normals[2], Normal bench_normal[2],
-                   double bench_weight) {
+  auto build_logs = [&](int degree, std::vector<Normal> fold_normals[2]) {
     const Scaling s = MakeScaling(initial, u_scale_V, degree);
     const RowBuilder rows{&initial, &s, options.free_dead_volumes, degree};
-    for (int c = 0; c < 2; ++c) {
-      fold_normals[c].assign(folds, Normal(rows.columns()));
-      bench_normal[c] = Normal(rows.columns());
-    }
+    for (int c = 0; c < 2; ++c) fold_normals[c].assign(folds, Normal(rows.columns()));
     for (const auto& log : logs) {
       if (log.n <= 2 * kEdge) continue;
       const std::size_t usable = log.n - 2 * kEdge;
@@ -155,6 +151,13 @@ EquationErrorResult FitEquationError(const std::vector<PreparedLog>& logs,
         for (int c = 0; c < 2; ++c) rows.Add(log, i, c, &fold_normals[c][f]);
       }
     }
+  };
+  // Bench rows weighted so that a residual of the bench's sigma counts like a log row of
+  // `bench_weight` (the logs' residual RMS).
+  auto build_bench = [&](int degree, Normal bench_normal[2], double bench_weight) {
+    const Scaling s = MakeScaling(initial, u_scale_V, degree);
+    const RowBuilder rows{&initial, &s, options.free_dead_volumes, degree};
+    for (int c = 0; c < 2; ++c) bench_normal[c] = Normal(rows.columns());
     Eigen::VectorXd x;
     for (const auto& b : bench) {
       for (std::size_t i = 0; i < b.w_V.size(); ++i) {
@@ -176,7 +179,7 @@ EquationErrorResult FitEquationError(const std::vector<PreparedLog>& logs,
   for (int degree = dmin; degree <= dmax; ++degree) {
     std::vector<Normal> fn[2];
     Normal bn[2];
-    build(degree, fn, bn, 0.0);
+    build_logs(degree, fn);
     Normal total[2] = {Normal(int(fn[0][0].G.rows())), Normal(int(fn[0][0].G.rows()))};
     for (int c = 0; c < 2; ++c)
       for (const auto& f : fn[c]) total[c] += f;
@@ -189,7 +192,7 @@ EquationErrorResult FitEquationError(const std::vector<PreparedLog>& logs,
       const Solved all = Solve(total);
       const double rms = std::sqrt((Rss(total[0], all.beta[0], all.k) + Rss(total[1], all.beta[1], all.k)) /
                                    std::max(total_rows, 1.0));
-      build(degree, fn, bn, rms);
+      build_bench(degree, bn, rms);
     }
     const Scaling s = MakeScaling(initial, u_scale_V, degree);
     const int n = degree + 1;
@@ -242,7 +245,7 @@ EquationErrorResult FitEquationError(const std::vector<PreparedLog>& logs,
   const Scaling s = MakeScaling(initial, u_scale_V, result.degree);
   std::vector<Normal> fn[2];
   Normal bn[2];
-  build(result.degree, fn, bn, 0.0);
+  build_logs(result.degree, fn);
   Normal total[2] = {Normal(int(fn[0][0].G.rows())), Normal(int(fn[0][0].G.rows()))};
   for (int c = 0; c < 2; ++c)
     for (const auto& f : fn[c]) total[c] += f;
@@ -250,7 +253,7 @@ EquationErrorResult FitEquationError(const std::vector<PreparedLog>& logs,
   result.rms = std::sqrt((Rss(total[0], sol.beta[0], sol.k) + Rss(total[1], sol.beta[1], sol.k)) /
                          total_rows);
   if (!bench.empty()) {
-    build(result.degree, fn, bn, result.rms);
+    build_bench(result.degree, bn, result.rms);
     Normal with[2] = {total[0], total[1]};
     for (int c = 0; c < 2; ++c) with[c] += bn[c];
     sol = Solve(with);
