@@ -69,21 +69,25 @@ model::UncertaintyBox ChooseBox(const ValidateArgs& args, const model::Gains& ga
   return model::UncertaintyBox{};
 }
 
-// --trajectory, else the one the certificate was computed for, else the paper's.
-std::string TrajectorySource(const ValidateArgs& args, const model::Gains& gains) {
-  if (!args.trajectory_path.empty()) return args.trajectory_path;
+// The certificate's trajectory, null when it records none.
+const nlohmann::json* CertificateTrajectory(const model::Gains& gains) {
   const nlohmann::json& c = gains.certificate;
   if (c.is_object() && c.contains("details") && c.at("details").is_object() &&
       c.at("details").contains("trajectory"))
-    return "the certificate's";
-  return "the paper's";
+    return &c.at("details").at("trajectory");
+  return nullptr;
 }
 
+std::string TrajectorySource(const ValidateArgs& args, const model::Gains& gains) {
+  if (!args.trajectory_path.empty()) return args.trajectory_path;
+  return CertificateTrajectory(gains) ? "the certificate's" : "the paper's";
+}
+
+// --trajectory, else the one the certificate was computed for, else the paper's.
 model::Trajectory ChooseTrajectory(const ValidateArgs& args, const model::Gains& gains) {
   if (!args.trajectory_path.empty()) return model::ReadTrajectory(args.trajectory_path);
-  if (TrajectorySource(args, gains) == "the certificate's")
-    return model::TrajectoryFromJson(gains.certificate.at("details").at("trajectory"),
-                                     args.gains_path + ": /certificate/details/trajectory");
+  if (const nlohmann::json* t = CertificateTrajectory(gains))
+    return model::TrajectoryFromJson(*t, args.gains_path + ": /certificate/details/trajectory");
   return model::PaperTrajectory(gains.model.geometry.stroke_m);
 }
 
