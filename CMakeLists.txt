@@ -40,6 +40,7 @@ foreach(stage identify synthesize runtime)
   endif()
 endforeach()
 add_subdirectory(validate)
+add_subdirectory(tune)
 add_subdirectory(apps)
 
 if(PNEUMO_BUILD_TESTS)

@@ -1,7 +1,7 @@
 file(GLOB PNEUMO_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pneumo/*.cpp)
 add_executable(pneumo ${PNEUMO_CLI_SOURCES})
 target_link_libraries(pneumo PRIVATE pneumo::validate CLI11::CLI11)
-foreach(stage identify synthesize runtime)
+foreach(stage identify synthesize tune runtime)
   if(TARGET pneumo::${stage})
     target_link_libraries(pneumo PRIVATE pneumo::${stage})
   endif()

@@ -23,3 +23,10 @@ mkdir -p logs
   -o logs/tracking_47kg_validation.csv
 "${rig}" flow --valve P --rig rig_default.json --seed 1 -o flow_bench_P.csv
 "${rig}" flow --valve N --rig rig_default.json --seed 1 -o flow_bench_N.csv
+
+# The model and box identified from the sample logs (what `pneumo pipeline` identifies; the fit
+# records its solver time, so these two differ from run to run in that number only): the
+# tune tests and benchmark start from them.
+pneumo="$(cd "$(dirname "${rig}")" && pwd)/pneumo"
+"${pneumo}" identify logs/tracking_17kg.csv logs/tracking_27kg.csv --initial nominal_model.json \
+  --flow flow_bench_P.csv flow_bench_N.csv --box-out identified_box.json -o identified_model.json >/dev/null

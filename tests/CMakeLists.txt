@@ -25,11 +25,19 @@ pneumo_add_tests(model pneumo::model)
 pneumo_add_tests(rig pneumo::rig)
 pneumo_add_tests(validate pneumo::validate)
 pneumo_add_tests(apps pneumo::model)
-foreach(stage identify synthesize runtime)
+foreach(stage identify synthesize tune runtime)
   if(TARGET pneumo::${stage})
     pneumo_add_tests(${stage} pneumo::${stage} pneumo::rig)
   endif()
 endforeach()
+
+# Tuning on the sample data, ~10^4 closed loops a test: built and run in the Release phase only
+# (the sanitizer phase tests tune's code on the short cases of tests/tune).
+option(PNEUMO_SLOW_TESTS "Build the whole-box tuning tests (tests/tune_slow)" ON)
+if(PNEUMO_SLOW_TESTS AND TARGET pneumo::tune)
+  pneumo_add_tests(tune_slow pneumo::tune pneumo::rig)
+  add_dependencies(pneumo_tune_slow_tests pneumo pneumo-run)
+endif()
 
 # The end-to-end tests run the CLIs: build them first.
 if(TARGET pneumo_apps_tests)

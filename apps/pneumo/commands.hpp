@@ -19,5 +19,6 @@ Command AddSynthesizeCommand(CLI::App* app);
 Command AddCheckGainsCommand(CLI::App* app);
 Command AddValidateCommand(CLI::App* app);
 Command AddPipelineCommand(CLI::App* app);
+Command AddTuneCommand(CLI::App* app);
 
 }  // namespace pneumo::apps

@@ -96,6 +96,9 @@ int RunIdentify(const IdentifyArgs& args) {
     std::printf("model: k %.4f, b %.4g N s/m, F_dry %.4g N, V0 %.3g / %.3g m^3, mass %.4g kg\n",
                 m.gas.polytropic_k, m.mechanics.viscous_N_s_per_m, m.mechanics.dry_friction_N,
                 m.geometry.dead_volume_P_m3, m.geometry.dead_volume_N_m3, m.mechanics.mass_kg);
+    std::printf("stiction: the carriage holds up to %.4g N while stuck, %.3g x the Coulomb level "
+                "(fit.breakaway_friction_N; validation's model plant breaks loose there)\n",
+                result.breakaway_ratio * m.mechanics.dry_friction_N, result.breakaway_ratio);
     PrintFit("fit:", result.logs);
     PrintFit("validation (held out; mass by equation error):", result.validation);
     for (const auto& c : result.correlations)

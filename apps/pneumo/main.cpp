@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
       pneumo::apps::AddIdentifyCommand(&app),
       pneumo::apps::AddSynthesizeCommand(&app),
       pneumo::apps::AddCheckGainsCommand(&app),
+      pneumo::apps::AddTuneCommand(&app),
       pneumo::apps::AddValidateCommand(&app),
       pneumo::apps::AddPipelineCommand(&app),
   };

@@ -9,6 +9,9 @@
 #include "commands.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "stage_commands.hpp"
+#include "verdicts.hpp"
+#include "pneumo/tune/envelope.hpp"
+#include "pneumo/validate/spec.hpp"
 
 namespace pneumo::apps {
 namespace {
@@ -16,8 +19,8 @@ namespace {
 struct PipelineArgs {
   std::vector<std::string> logs, flows, validate_on;
   std::string initial_path, output_dir, box_path, trajectory_path, spec_path;
-  std::string domain{"tube"}, plant{"model"};
-  std::size_t runs{1000};
+  std::string domain{"tube"}, plant{"model"}, mass_range;
+  std::size_t runs{1000}, budget{60000};
   std::uint64_t seed{1};
   int threads{0};
 };
@@ -26,10 +29,16 @@ void Step(const char* title) { std::printf("\n== %s\n", title); std::fflush(stdo
 
 int RunPipeline(const PipelineArgs& a) {
   namespace fs = std::filesystem;
+  // Every input the later steps read is checked before identification runs (nothing half done).
+  if (!a.mass_range.empty()) (void)tune::ParseMassRange(a.mass_range);
+  if (!a.box_path.empty()) (void)model::ReadBox(a.box_path);
+  if (!a.trajectory_path.empty()) (void)model::ReadTrajectory(a.trajectory_path);
+  if (!a.spec_path.empty()) (void)validate::ReadSpec(a.spec_path);
   fs::create_directories(a.output_dir);
   const std::string dir = a.output_dir;
   const std::string model_path = dir + "/model.json", box_path = dir + "/box.json",
-                    gains_path = dir + "/gains.json";
+                    certified_path = dir + "/certified_gains.json", gains_path = dir + "/gains.json",
+                    envelope_path = dir + "/envelope_box.json";
 
   Step("identify");
   IdentifyArgs id;
@@ -44,30 +53,49 @@ int RunPipeline(const PipelineArgs& a) {
                 model_path.c_str());
     return rc;
   }
+  // The box the gains must hold over: the user's, else the one identified from the data.
+  const std::string whole_box = a.box_path.empty() ? box_path : a.box_path;
 
-  Step("synthesize");
+  Step("synthesize (the certificate: gains that eq. 18 proves, for the largest box fraction)");
   SynthesizeArgs sy;
   sy.model_path = model_path;
-  // The box the gains must hold over: the user's, else the one identified from the data.
-  const std::string synthesis_box = a.box_path.empty() ? box_path : a.box_path;
-  sy.box_path = synthesis_box;
+  sy.box_path = whole_box;
   sy.trajectory_path = a.trajectory_path;
   sy.domain = a.domain;
-  sy.output_path = gains_path;
-  if (const int rc = RunSynthesize(sy); rc != 0) {
-    std::printf("pipeline: no certified gains exist for %s over %s with this trajectory and "
-                "domain; stopping after synthesis (wrote %s and %s)\n",
-                model_path.c_str(), synthesis_box.c_str(), model_path.c_str(), box_path.c_str());
-    return rc;
-  }
+  sy.output_path = certified_path;
+  const bool certified = RunSynthesize(sy) == 0;
+  if (!certified)
+    std::printf("pipeline: no certified gains; tuning starts from nothing\n");
 
-  Step("validate");
+  Step("tune (gains that meet the spec over the whole box, by robust simulation)");
+  TuneArgs tu;
+  tu.model_path = model_path;
+  tu.box_path = whole_box;
+  tu.trajectory_path = a.trajectory_path;
+  tu.spec_path = a.spec_path;
+  tu.plant = a.plant;
+  tu.domain = a.domain;
+  tu.mass_range = a.mass_range;
+  if (certified) tu.start_path = certified_path;
+  tu.budget = a.budget;
+  tu.runs = a.runs;
+  tu.seed = a.seed;
+  tu.threads = a.threads;
+  tu.output_path = gains_path;
+  tu.command_line = "pneumo pipeline (tune step)";
+  (void)RunTune(tu);
+
+  // The validation's box as a file, so that the report can be regenerated: the whole box with
+  // the envelope (the gains' model holds the re-centred nominal mass).
+  const model::Gains tuned = model::ReadGains(gains_path);
+  model::WriteBox(envelope_path, model::BoxFromJson(tuned.tuning.at("envelope").at("box"), gains_path,
+                                                    "/tuning/envelope/box"));
+
+  Step("validate (over the whole box and the envelope)");
   ValidateArgs va;
   va.gains_path = gains_path;
   va.plant = a.plant;
-  // Over what the certificate proves (its box x box_fraction): a Monte Carlo outside the proof
-  // would test the law's luck, not the synthesis. A fraction < 1 fails the pipeline below.
-  va.box_path.clear();
+  va.box_path = envelope_path;
   va.spec_path = a.spec_path;
   va.runs = a.runs;
   va.seed = a.seed;
@@ -76,18 +104,21 @@ int RunPipeline(const PipelineArgs& a) {
   va.report_dir = dir + "/report";
   va.junit_path = dir + "/junit.xml";
   va.command_line = "pneumo pipeline (validate step)";
-  const int validated = RunValidate(va);
-  const double fraction = model::ReadGains(gains_path).certificate.value("box_fraction", 0.0);
-  const int rc = validated != 0 ? validated : (fraction < 1.0 ? 1 : 0);
-  std::printf("\npipeline: %s: model %s, box %s, gains %s (certificate and validation inside), "
-              "report %s/report/report.md\n",
-              rc == 0 ? "PASS" : "FAIL", model_path.c_str(), box_path.c_str(), gains_path.c_str(),
+  const int rc = RunValidate(va);
+  const model::Gains gains = model::ReadGains(gains_path);
+  std::printf("\npipeline: %s: model %s, box %s, gains %s (certificate, validation and tuning "
+              "inside), report %s/report/report.md\n",
+              rc == 0 ? "PASS" : "FAIL", model_path.c_str(), whole_box.c_str(), gains_path.c_str(),
               dir.c_str());
-  if (fraction < 1.0)
-    std::printf("pipeline: the gains are certified and validated for %.3g of %s only: no gains "
-                "meet eq. 18 over all of it; validate the rest with\n  pneumo validate %s --box %s "
-                "--no-write\n",
-                fraction, synthesis_box.c_str(), gains_path.c_str(), synthesis_box.c_str());
+  PrintProvenAndShown(gains);
+  if (rc != 0 && gains.tuning.contains("failure")) {
+    const nlohmann::json& f = gains.tuning.at("failure");
+    std::printf("pipeline: no gains found pass over the whole box; the tuned gains pass on %.3g of it. "
+                "Worst run: sample %zu, true mass %.2f kg, rule %s (see %s/report/report.md)\n",
+                f.at("passing_box_fraction").get<double>(), f.at("worst_run").at("index").get<std::size_t>(),
+                f.at("worst_run").at("mass_kg").get<double>(), f.at("binding_rule").get<std::string>().c_str(),
+                dir.c_str());
+  }
   return rc;
 }
 
@@ -97,9 +128,10 @@ Command AddPipelineCommand(CLI::App* app) {
   auto a = std::make_shared<PipelineArgs>();
   CLI::App* cmd = app->add_subcommand(
       "pipeline",
-      "identify -> synthesize -> validate in one command. Writes DIR/model.json, DIR/box.json\n"
-      "(identified), DIR/gains.json (certificate and validation inside), DIR/report/ and\n"
-      "DIR/junit.xml. Exit 0 when the validated gains pass, 1 when a step finds no good answer.\n"
+      "identify -> synthesize -> tune -> validate in one command. Writes DIR/model.json, DIR/box.json\n"
+      "(identified), DIR/certified_gains.json (synthesize), DIR/gains.json (tuned: certificate,\n"
+      "validation and tuning inside), DIR/envelope_box.json, DIR/report/ and DIR/junit.xml.\n"
+      "Exit 0 when the tuned gains pass validation over the whole box (and --mass-range), 1 if not.\n"
       "Example:\n  pneumo pipeline data/logs/tracking_17kg.csv data/logs/tracking_27kg.csv \\\n"
       "      --initial data/nominal_model.json --flow data/flow_bench_P.csv data/flow_bench_N.csv \\\n"
       "      --validate-on data/logs/tracking_47kg_validation.csv -o out/pipeline");
@@ -117,7 +149,9 @@ Command AddPipelineCommand(CLI::App* app) {
   cmd->add_option("--plant", a->plant, "validation plant")->check(CLI::IsMember({"model", "rig"}));
   cmd->add_option("--spec", a->spec_path, "pneumo.spec/1 pass rule (default: data/spec_default.json's)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--runs", a->runs, "random Monte Carlo runs (plus nominal and corners)");
+  cmd->add_option("--runs", a->runs, "random Monte Carlo runs (plus nominal and corners)")->capture_default_str();
+  cmd->add_option("--mass-range", a->mass_range, "payload envelope LO:HI in kg: widens the box's mass bound");
+  cmd->add_option("--budget", a->budget, "closed-loop simulations of tune's search")->capture_default_str();
   cmd->add_option("--seed", a->seed, "Monte Carlo seed");
   cmd->add_option("--threads", a->threads, "threads (0: all cores)");
   return {cmd, [a] { return RunPipeline(*a); }};

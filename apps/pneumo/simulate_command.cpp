@@ -33,9 +33,13 @@ struct SimulateArgs {
 
 int RunSimulate(const SimulateArgs& args) {
   const model::Gains gains = model::ReadGains(args.gains_path);
+  // --trajectory, else the one the gains were validated on, else the paper's.
+  const bool validated_trajectory = gains.validation.is_object() && gains.validation.contains("trajectory");
   const model::Trajectory trajectory =
-      args.trajectory_path.empty() ? model::PaperTrajectory(gains.model.geometry.stroke_m)
-                                   : model::ReadTrajectory(args.trajectory_path);
+      !args.trajectory_path.empty() ? model::ReadTrajectory(args.trajectory_path)
+      : validated_trajectory
+          ? model::TrajectoryFromJson(gains.validation.at("trajectory"), args.gains_path + ": /validation/trajectory")
+          : model::PaperTrajectory(gains.model.geometry.stroke_m);
   const double Ts = gains.controller.sample_time_s;
 
   std::unique_ptr<model::Plant> plant;
@@ -47,6 +51,7 @@ int RunSimulate(const SimulateArgs& args) {
     options.sensors.ideal = args.ideal_sensors;
     options.sensors.position_span_m = plant_model.geometry.stroke_m;
     options.seed = args.seed;
+    options.breakaway_ratio = model::BreakawayRatio(gains.model);
     plant = std::make_unique<model::ModelPlant>(plant_model, options);
   } else {
     rig::RigParams params =
@@ -92,8 +97,8 @@ Command AddSimulateCommand(CLI::App* app) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* cmd = app->add_subcommand(
       "simulate",
-      "Run the law of a gains file in closed loop on the paper's trajectory and print tracking\n"
-      "metrics. Example:\n  pneumo simulate data/gains_hand_tuned.json --plant rig --mass 17 --log run.csv");
+      "Run the law of a gains file in closed loop and print tracking metrics: on the trajectory\n"
+      "its validation ran (else the paper's), or --trajectory. Example:\n  pneumo simulate data/gains_hand_tuned.json --plant rig --mass 17 --log run.csv");
   cmd->add_option("gains", args->gains_path, "pneumo.gains/1 file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--plant", args->plant, "model: the gains' nominal model; rig: the virtual rig")
       ->check(CLI::IsMember({"model", "rig"}));
@@ -103,7 +108,7 @@ Command AddSimulateCommand(CLI::App* app) {
   cmd->add_option("--seed", args->seed, "seed of the sensor noise");
   cmd->add_flag("--json", args->json, "print the metrics as one JSON object");
   cmd->add_option("--log", args->log_path, "write the run as pneumo.log/1 (with y_ref)");
-  cmd->add_option("--trajectory", args->trajectory_path, "pneumo.trajectory/1 file (default: the paper's)")
+  cmd->add_option("--trajectory", args->trajectory_path, "pneumo.trajectory/1 file (default: the one the gains were validated on, else the paper's)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--rig", args->rig_path, "pneumo.rig/1 parameters for --plant rig")->check(CLI::ExistingFile);
   return {cmd, [args] { return RunSimulate(*args); }};

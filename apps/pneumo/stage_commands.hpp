@@ -65,4 +65,20 @@ struct ValidateArgs {
 
 int RunValidate(const ValidateArgs& args);
 
+// pneumo tune: exit 0 when the tuned gains pass validation over the whole box (and the
+// envelope), 1 when they do not (the gains file is written either way).
+struct TuneArgs {
+  std::string model_path, box_path, trajectory_path, spec_path, start_path, rig_path, output_path;
+  std::string plant{"model"}, domain{"tube"}, mass_range;
+  std::size_t budget{60000};
+  std::size_t runs{1000};             // random runs of the final validation
+  std::uint64_t seed{1};
+  int threads{0};
+  double sample_time_s{0.004}, u_max_V{10.0};
+  bool json{false};
+  std::string command_line;
+};
+
+int RunTune(const TuneArgs& args);
+
 }  // namespace pneumo::apps

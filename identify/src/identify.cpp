@@ -316,6 +316,7 @@ IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& i
   result.box = detail::DeriveBox(result.model, prepared, bench, masses, mass_std,
                                  result.parameters[ib].std_dev, result.parameters[ib + 1].std_dev,
                                  ee, u_max);
+  result.breakaway_ratio = detail::BreakawayRatio(result.model, prepared, masses);
 
   // 5. Status.
   std::ostringstream msg;
@@ -341,6 +342,8 @@ IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& i
   }
   result.message = msg.str();
   result.model.fit = ResultToJson(result).at("fit");
+  // The stiction the logs show: what the validation's model plant breaks loose at.
+  result.model.fit["breakaway_friction_N"] = result.breakaway_ratio * result.model.mechanics.dry_friction_N;
   nlohmann::json inputs = nlohmann::json::array();
   for (const auto& l : logs) inputs.push_back({{"role", "log"}, {"name", l.name}, {"sha256", l.sha256}});
   for (const auto& f : flows) inputs.push_back({{"role", "flow"}, {"name", f.name}, {"sha256", f.sha256}});

@@ -91,7 +91,7 @@ double PositionPredictionFit(const model::Model& m, double mass_kg, const Prepar
     if (x.v_m_s < -still || (!held && x.v_m_s < 0.0)) motion = model::Motion::kBackward;
     if (motion == model::Motion::kStuck) x.v_m_s = 0.0;
     for (int i = i0; i < i0 + N; ++i) {
-      const model::ModelPlant::System sys{&a, m.mechanics.dry_friction_N, L.u_V[i],
+      const model::ModelPlant::System sys{&a, m.mechanics.dry_friction_N, m.mechanics.dry_friction_N, L.u_V[i],
                                           m.geometry.stroke_m};
       model::IntegrateStickSlip(sys, L.t_s[i + 1] - L.t_s[i], step_s, &x, &motion);
     }

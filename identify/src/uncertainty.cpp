@@ -149,4 +149,26 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
   return box;
 }
 
+double BreakawayRatio(const model::Model& m, const std::vector<PreparedLog>& logs,
+                      const std::vector<double>& masses_kg) {
+  constexpr std::size_t kAverage = 5;
+  const auto& geo = m.geometry;
+  const double F = std::max(m.mechanics.dry_friction_N, 1e-9), b = m.mechanics.viscous_N_s_per_m;
+  std::vector<double> holding;
+  for (std::size_t l = 0; l < logs.size() && l < masses_kg.size(); ++l) {
+    const PreparedLog& log = logs[l];
+    for (std::size_t i0 = 0; i0 + kAverage < log.n; i0 += kAverage) {
+      double sum = 0.0;
+      bool stuck = true;
+      for (std::size_t i = i0; i < i0 + kAverage && stuck; ++i) {
+        stuck = log.mode[i] == IntervalMode::kSlow;
+        sum += geo.area_P_m2 * log.p_P[i] - geo.area_N_m2 * log.p_N[i] -
+               m.mechanics.external_force_N - b * log.v[i] - masses_kg[l] * log.a[i];
+      }
+      if (stuck) holding.push_back(std::abs(sum / kAverage) / F);
+    }
+  }
+  return holding.empty() ? 1.0 : std::max(1.0, Quantile(holding, 0.99));
+}
+
 }  // namespace pneumo::identify::detail

@@ -20,4 +20,10 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
                                 const std::vector<double>& mass_std_kg, double viscous_std,
                                 double dry_std, const EquationErrorResult& ee, double u_max_V);
 
+// While the carriage is stuck the friction holds the whole drive, S_P p_P - S_N p_N - F_ext
+// - b v - M a, up to the breakaway force. The 99 % quantile of that force (averaged over 5 stuck
+// intervals) over the Coulomb level m.mechanics.dry_friction_N, at least 1.
+double BreakawayRatio(const model::Model& m, const std::vector<PreparedLog>& logs,
+                      const std::vector<double>& masses_kg);
+
 }  // namespace pneumo::identify::detail

@@ -21,6 +21,7 @@ Gains GainsFromJson(const nlohmann::json& j, const std::string& name) {
   g.model = ModelFromJson(root.Object("model").value(), name, "/model");
   g.certificate = root.Verbatim("certificate");
   g.validation = root.Verbatim("validation");
+  g.tuning = root.Verbatim("tuning");
   return g;
 }
 
@@ -36,6 +37,7 @@ nlohmann::json ToJson(const Gains& g) {
                       {"model", ToJson(g.model)}};
   if (!g.certificate.is_null()) j["certificate"] = g.certificate;
   if (!g.validation.is_null()) j["validation"] = g.validation;
+  if (!g.tuning.is_null()) j["tuning"] = g.tuning;
   return j;
 }
 

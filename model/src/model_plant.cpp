@@ -1,5 +1,8 @@
 #include "pneumo/model/model_plant.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "pneumo/model/errors.hpp"
 
 namespace pneumo::model {
@@ -22,6 +25,14 @@ State ModelPlant::System::Rate(const State& x, Motion motion) const {
   return Derivative(*params, u_V, x, Direction(motion) * dry_friction_N);
 }
 
+double BreakawayRatio(const Model& model) {
+  const nlohmann::json& fit = model.fit;
+  if (!fit.is_object() || !fit.contains("breakaway_friction_N") || !fit.at("breakaway_friction_N").is_number())
+    return 1.0;
+  const double ratio = fit.at("breakaway_friction_N").get<double>() / model.mechanics.dry_friction_N;
+  return std::isfinite(ratio) ? std::max(1.0, ratio) : 1.0;
+}
+
 ModelPlant::ModelPlant(const Model& truth, const ModelPlantOptions& options)
     : truth_(truth),
       params_(ParamsOf(truth_)),
@@ -29,6 +40,7 @@ ModelPlant::ModelPlant(const Model& truth, const ModelPlantOptions& options)
       sensors_(options.sensors, options.sample_time_s, options.seed) {
   PNEUMO_THROW_UNLESS(options.max_step_s > 0.0 && options.sample_time_s > 0.0,
                       "ModelPlant: steps must be positive");
+  PNEUMO_THROW_UNLESS(options.breakaway_ratio >= 1.0, "ModelPlant: breakaway_ratio must be >= 1");
   Reset(0.0);
 }
 
@@ -47,7 +59,9 @@ Measurement ModelPlant::Measure() {
 }
 
 void ModelPlant::Advance(double u_V, double duration_s) {
-  const System system{&params_, truth_.mechanics.dry_friction_N, u_V, truth_.geometry.stroke_m};
+  const System system{&params_, truth_.mechanics.dry_friction_N,
+                      options_.breakaway_ratio * truth_.mechanics.dry_friction_N, u_V,
+                      truth_.geometry.stroke_m};
   IntegrateStickSlip(system, duration_s, options_.max_step_s, &state_, &motion_);
   time_s_ += duration_s;
 }

@@ -55,14 +55,22 @@ const nlohmann::json* Member(const nlohmann::json& j, const char* key) {
   return it == j.end() ? nullptr : &*it;
 }
 
-// Empty when the block is fine, else "/pointer what".
-std::string CertificateProblem(const model::Gains& g) {
-  if (g.certificate.is_null()) return "/certificate: missing (the gains were not certified)";
+// Empty when the block makes its statement, else "/pointer what". A certificate that does not
+// hold is a statement too ("eq. 18 proves nothing here"): `proof` says which.
+std::string CertificateProblem(const model::Gains& g, std::string* proof) {
+  if (g.certificate.is_null()) return "/certificate: missing (no statement of what eq. 18 proves)";
   if (!g.certificate.is_object()) return "/certificate: expected an object";
   const nlohmann::json* holds = Member(g.certificate, "holds");
   if (!holds) return "/certificate/holds: missing";
   if (!holds->is_boolean()) return "/certificate/holds: expected true or false";
-  if (!holds->get<bool>()) return "/certificate/holds is false";
+  const nlohmann::json* fraction = Member(g.certificate, "box_fraction");
+  if (holds->get<bool>()) {
+    if (fraction && !fraction->is_number()) return "/certificate/box_fraction: expected a number";
+    *proof = "convergence proven by eq. 18 on " + (fraction ? Number(fraction->get<double>()) : std::string("1")) +
+             " of the certificate's box";
+  } else {
+    *proof = "convergence not proven: eq. 18 does not hold for these gains (the validation is all there is)";
+  }
   return {};
 }
 
@@ -102,7 +110,7 @@ GateResult CheckGains(const model::Gains& gains, const std::string& name,
   RequireFiniteModel(name, gains.model);
 
   GateResult result;
-  const std::string certificate = CertificateProblem(gains);
+  const std::string certificate = CertificateProblem(gains, &result.proof);
   const std::string validation = ValidationProblem(gains);
   result.verified = certificate.empty() && validation.empty();
   for (const std::string& problem : {certificate, validation}) {

@@ -43,10 +43,15 @@ TEST(GainsGate, RefusesGainsWithoutACertificate) {
   EXPECT_THAT(Refusal(g), HasSubstr("gains.json: /certificate: missing"));
 }
 
-TEST(GainsGate, RefusesACertificateThatDoesNotHold) {
+TEST(GainsGate, RunsValidatedGainsWithoutAProofAndSaysSo) {
   model::Gains g = test::CertifiedGains();
-  g.certificate["holds"] = false;
-  EXPECT_THAT(Refusal(g), HasSubstr("gains.json: /certificate/holds is false"));
+  g.certificate["holds"] = false;  // tuned gains: shown to pass, proven nowhere
+  const GateResult r = CheckGains(g, "gains.json", 0.004, {});
+  EXPECT_TRUE(r.verified);
+  EXPECT_THAT(r.proof, HasSubstr("not proven"));
+  g.certificate["holds"] = true;
+  g.certificate["box_fraction"] = 0.25;
+  EXPECT_THAT(CheckGains(g, "gains.json", 0.004, {}).proof, HasSubstr("proven by eq. 18 on 0.25"));
   g.certificate.erase("holds");
   EXPECT_THAT(Refusal(g), HasSubstr("gains.json: /certificate/holds: missing"));
 }

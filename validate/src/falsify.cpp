@@ -16,6 +16,7 @@ struct Search {
   std::size_t budget;
   model::TwistingLaw* law;
   ClosedLoopSimulator* simulator;
+  const std::function<double(const RunResult&)>* score;
   nlopt_opt current{nullptr};
   std::size_t simulations{0};
   double best{-1.0};
@@ -35,7 +36,7 @@ double Objective(unsigned n, const double* x, double* grad, void* data) {
   const RunResult r = RunPoint(*s->scenario, FromUnit(s->scenario->box, z), s->sensor_seed,
                                s->simulator, s->law);
   ++s->simulations;
-  const double value = r.metrics.max_error_m;
+  const double value = (*s->score)(r);
   if (value > s->best) s->best = value, s->best_z = z, s->best_result = r;
   return value;
 }
@@ -70,10 +71,12 @@ void Optimize(nlopt_algorithm algorithm, Search* search, Factors z0, std::size_t
 FalsifyResult FindWorstCase(const Scenario& scenario, const std::vector<RunRecord>& runs,
                             const Spec& spec, const FalsifyOptions& options) {
   PNEUMO_THROW_UNLESS(!runs.empty() && options.budget >= 1, "FindWorstCase: needs runs and a budget");
+  const std::function<double(const RunResult&)> score =
+      options.score ? options.score : [](const RunResult& r) { return r.metrics.max_error_m; };
   std::vector<std::size_t> order(runs.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return runs[a].result.metrics.max_error_m > runs[b].result.metrics.max_error_m;
+    return score(runs[a].result) > score(runs[b].result);
   });
   order.resize(std::min(std::max<std::size_t>(options.starts, 1), order.size()));
 
@@ -82,15 +85,16 @@ FalsifyResult FindWorstCase(const Scenario& scenario, const std::vector<RunRecor
   const RunRecord& first = runs[order.front()];
   out.sensor_seed = first.sample.sensor_seed;
   out.start_max_error_m = first.result.metrics.max_error_m;
+  out.start_score = score(first.result);
   for (std::size_t i : order) out.start_indices.push_back(runs[i].sample.index);
 
   model::TwistingLaw law(scenario.gains);
   ClosedLoopSimulator simulator(scenario.trajectory, scenario.metrics);
   Search search{.scenario = &scenario, .sensor_seed = out.sensor_seed, .budget = options.budget,
-                .law = &law, .simulator = &simulator, .current = nullptr, .simulations = 0,
+                .law = &law, .simulator = &simulator, .score = &score, .current = nullptr, .simulations = 0,
                 .best = -1.0, .best_z = {}, .best_result = {}};
   // The Monte Carlo's best point is known without a simulation only for its own seed: it is.
-  search.best = first.result.metrics.max_error_m;
+  search.best = out.start_score;
   search.best_z = ToUnit(scenario.box, first.sample.perturbation);
   search.best_result = first.result;
 
@@ -109,6 +113,7 @@ FalsifyResult FindWorstCase(const Scenario& scenario, const std::vector<RunRecor
   out.simulations = search.simulations;
   out.worst = FromUnit(scenario.box, search.best_z);
   out.result = search.best_result;
+  out.score = search.best;
   out.broken_rules = BrokenRules(spec, out.result);
   return out;
 }

@@ -20,13 +20,12 @@ void KeepCompact(const Trace& trace, CompactTrace* out) {
   }
 }
 
-}  // namespace
-
-MonteCarloResult RunMonteCarlo(const Scenario& scenario, const SamplePlan& plan,
-                               const MonteCarloOptions& options) {
+// Every sample `at(i)`, i < total, on the workers; results by index.
+template <typename SampleAt>
+MonteCarloResult RunIndexed(const Scenario& scenario, std::size_t total, const SampleAt& at,
+                            const MonteCarloOptions& options) {
   PNEUMO_THROW_UNLESS(options.threads >= 1, "RunMonteCarlo: threads must be >= 1");
   const auto start = std::chrono::steady_clock::now();
-  const std::size_t total = plan.size();
   MonteCarloResult result;
   result.runs.resize(total);
   result.traces.resize(std::min(total, options.keep_traces_below));
@@ -45,7 +44,7 @@ MonteCarloResult RunMonteCarlo(const Scenario& scenario, const SamplePlan& plan,
       ClosedLoopSimulator simulator(scenario.trajectory, scenario.metrics);
       Trace trace;
       for (std::size_t i = next++; i < total && !failed; i = next++) {
-        const Sample sample = plan.At(i);
+        const Sample sample = at(i);
         const bool keep = i < result.traces.size();
         result.runs[i] = {sample, RunPoint(scenario, sample.perturbation, sample.sensor_seed,
                                            &simulator, &law, keep ? &trace : nullptr)};
@@ -71,6 +70,19 @@ MonteCarloResult RunMonteCarlo(const Scenario& scenario, const SamplePlan& plan,
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+}  // namespace
+
+MonteCarloResult RunMonteCarlo(const Scenario& scenario, const SamplePlan& plan,
+                               const MonteCarloOptions& options) {
+  return RunIndexed(scenario, plan.size(), [&plan](std::size_t i) { return plan.At(i); }, options);
+}
+
+MonteCarloResult RunSamples(const Scenario& scenario, const std::vector<Sample>& samples,
+                            const MonteCarloOptions& options) {
+  return RunIndexed(scenario, samples.size(), [&samples](std::size_t i) { return samples[i]; },
+                    options);
 }
 
 RunRecord ReplaySample(const Scenario& scenario, const SamplePlan& plan, std::size_t index,

@@ -46,6 +46,8 @@ std::unique_ptr<model::Plant> MakePlant(const Scenario& scenario, const model::P
     options.max_step_s = scenario.model_max_step_s;
     options.sensors.position_span_m = scenario.gains.model.geometry.stroke_m;
     options.seed = sensor_seed;
+    // The stiction identify measured, relative to each sample's own Coulomb level.
+    options.breakaway_ratio = model::BreakawayRatio(scenario.gains.model);
     return std::make_unique<model::ModelPlant>(model::Perturbed(scenario.gains.model, p), options);
   }
   rig::RigParams params = ScaledRig(scenario.rig, scenario.gains.model.mechanics.mass_kg, p);

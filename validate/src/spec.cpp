@@ -176,6 +176,25 @@ std::vector<std::string> BrokenRules(const Spec& spec, const RunResult& run) {
   return broken;
 }
 
+double RuleExcess(const Rule& rule, double value) {
+  if (!std::isfinite(value)) return INFINITY;
+  // A limit that is not positive gives no scale: only met (0) or broken (2).
+  const double unscaled = Meets(rule, value) ? 0.0 : 2.0;
+  double e = 0.0;
+  if (rule.max) e = std::max(e, *rule.max > 0.0 ? value / *rule.max : unscaled);
+  if (rule.min) e = std::max(e, *rule.min > 0.0 && value > 0.0 ? *rule.min / value : unscaled);
+  return e;
+}
+
+WorstExcess WorstRuleExcess(const Spec& spec, const RunResult& run) {
+  WorstExcess w;
+  for (std::size_t i = 0; i < spec.rules.size(); ++i) {
+    const double e = RuleExcess(spec.rules[i], RuleValue(spec.rules[i], run));
+    if (i == 0 || e > w.excess) w.excess = e, w.rule_index = i;
+  }
+  return w;
+}
+
 Verdict Judge(const Spec& spec, const std::vector<RunRecord>& runs, bool counterexample) {
   PNEUMO_THROW_UNLESS(!runs.empty(), "Judge: no runs");
   Verdict v;

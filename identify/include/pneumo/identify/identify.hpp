@@ -142,6 +142,9 @@ struct IdentifyResult {
   std::string message;
   model::Model model;  // the identified model, with `fit` and `provenance` filled
   model::UncertaintyBox box;  // data-derived
+  // Stiction: the 99 % quantile of the holding force while the carriage is stuck, over the
+  // Coulomb level (>= 1); written into the model as fit.breakaway_friction_N.
+  double breakaway_ratio{1.0};
   int flow_degree{};
   std::vector<double> degree_cv_rms;  // index d - 1 for degree d: CV simulated-pressure RMS [Pa]
   std::vector<LogFit> logs;

@@ -24,6 +24,9 @@ struct Gains {
   Model model;
   nlohmann::json certificate;  // null when absent
   nlohmann::json validation;   // null when absent
+  // How the gains were chosen (pneumo tune: objective, scenarios, operating envelope); null
+  // when absent. An extra key of pneumo's; readers that do not know it ignore it.
+  nlohmann::json tuning;
 };
 
 }  // namespace pneumo::model

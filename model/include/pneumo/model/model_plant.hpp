@@ -20,7 +20,15 @@ struct ModelPlantOptions {
   double max_step_s{1.0e-3};  // RK4 step between samples (accuracy: see tests/model)
   SensorOptions sensors;
   std::uint64_t seed{1};
+  // Stiction: the force that breaks a stuck carriage loose, as a multiple (>= 1) of the truth's
+  // Coulomb level. Real cylinders stick harder than they slide (the virtual rig: 30 N / 20 N).
+  double breakaway_ratio{1.0};
 };
+
+// The stiction a model's identification measured: fit.breakaway_friction_N / dry_friction_N
+// (identify writes it from the holding force the logs show while the carriage is stuck), at
+// least 1; 1 when the model does not say.
+double BreakawayRatio(const Model& model);
 
 class ModelPlant final : public Plant {
  public:
@@ -42,11 +50,12 @@ class ModelPlant final : public Plant {
     using State = model::State;
     const ActuatorParams<double>* params;
     double dry_friction_N;
+    double breakaway_N;
     double u_V;
     double stroke_m;
     State Rate(const State& x, Motion motion) const;
     double DriveForce(const State& x) const { return model::DriveForce(*params, x); }
-    double BreakawayForce(const State&) const { return dry_friction_N; }
+    double BreakawayForce(const State&) const { return breakaway_N; }
     double lower_stop_m() const { return -0.5 * stroke_m; }
     double upper_stop_m() const { return 0.5 * stroke_m; }
   };

@@ -1,4 +1,5 @@
-// Worst-case search: the plant in the box with the largest max tracking error.
+// Worst-case search: the plant in the box with the largest score, by default the max tracking
+// error (tune scores a run by its worst normalized spec excess, spec.hpp's WorstRuleExcess).
 //
 // Over the unit cube of the 7 factors (sampling.hpp), with the sensor noise frozen at the seed of
 // the Monte Carlo's worst sample so that the objective is a deterministic function:
@@ -12,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,8 @@ struct FalsifyOptions {
   std::size_t budget{200};     // closed-loop simulations, >= 1
   std::size_t starts{3};       // Monte Carlo worst samples used as starts
   std::uint64_t seed{1};       // NLopt's random numbers
+  // What is maximized; empty: the max tracking error. Starts are the runs with the largest score.
+  std::function<double(const RunResult&)> score;
 };
 
 struct FalsifyResult {
@@ -34,6 +38,8 @@ struct FalsifyResult {
   std::uint64_t sensor_seed{};      // the noise it was evaluated with
   std::vector<std::size_t> start_indices;  // Monte Carlo samples it started from
   double start_max_error_m{};       // the best Monte Carlo sample's max error
+  double start_score{};             // its score, and the score of the point found:
+  double score{};
   std::vector<std::string> broken_rules;   // of the spec, at the point found
   std::string method;
 };

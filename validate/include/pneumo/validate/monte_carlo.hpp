@@ -46,6 +46,11 @@ struct MonteCarloResult {
 MonteCarloResult RunMonteCarlo(const Scenario& scenario, const SamplePlan& plan,
                                const MonteCarloOptions& options);
 
+// Any list of samples (points with their sensor seeds), run as RunMonteCarlo runs a plan: results
+// by position in `samples`, identical for any thread count. Tune's scenario sets use it.
+MonteCarloResult RunSamples(const Scenario& scenario, const std::vector<Sample>& samples,
+                            const MonteCarloOptions& options);
+
 // Sample `index` of the plan alone, with its full trace.
 RunRecord ReplaySample(const Scenario& scenario, const SamplePlan& plan, std::size_t index,
                        Trace* trace);

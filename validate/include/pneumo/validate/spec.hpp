@@ -70,6 +70,17 @@ bool Passes(const Spec& spec, const RunResult& run);
 // Names of the rules the run breaks.
 std::vector<std::string> BrokenRules(const Spec& spec, const RunResult& run);
 
+// How far a value is from breaking a rule, in units of its limit: value / max for a max rule,
+// min / value for a min rule (the larger of the two for both); > 1 breaks it, <= 1 meets it.
+// A limit of 0 (e.g. "end_stop_touched <= 0") has no scale: 0 when met, 2 when broken.
+// Non-finite values are +infinity. This is the quantity tune minimizes over scenarios.
+double RuleExcess(const Rule& rule, double value);
+struct WorstExcess {
+  double excess{};           // max over the spec's rules (0 for a spec without rules)
+  std::size_t rule_index{};  // the rule that binds
+};
+WorstExcess WorstRuleExcess(const Spec& spec, const RunResult& run);
+
 struct RuleOutcome {
   Rule rule;
   std::size_t failures{};

@@ -1,0 +1,261 @@
+// Tune: NLopt over the log-scaled gains against the scenario set, grown by the falsifier.
+#include "pneumo/tune/tune.hpp"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "pneumo/model/errors.hpp"
+#include "pneumo/validate/falsify.hpp"
+#include "pneumo/validate/monte_carlo.hpp"
+
+namespace pneumo::tune {
+namespace {
+
+using X = std::array<double, 3>;  // ln alpha_m, ln(alpha_M / alpha_m), ln lambda
+
+X ToX(const model::ControllerSettings& g) {
+  return {std::log(g.alpha_m), std::log(g.alpha_M / g.alpha_m), std::log(g.lambda_per_s)};
+}
+
+model::ControllerSettings FromX(const model::ControllerSettings& base, const double* x) {
+  model::ControllerSettings g = base;
+  g.alpha_m = std::exp(x[0]);
+  g.alpha_M = g.alpha_m * std::exp(x[1]);
+  g.lambda_per_s = std::exp(x[2]);
+  return g;
+}
+
+X Clamp(const X& x, const X& lo, const X& hi) {
+  X c;
+  for (std::size_t i = 0; i < 3; ++i) c[i] = std::clamp(x[i], lo[i], hi[i]);
+  return c;
+}
+
+// The search state shared by the NLopt callbacks of one tuning.
+struct Search {
+  const validate::Scenario* base;
+  const TuneOptions* options;
+  const std::vector<validate::Sample>* set;
+  nlopt_opt current{nullptr};
+  std::size_t simulations{0};
+  std::size_t evaluations{0};
+  bool budget_spent{false};
+  double best{INFINITY};
+  X best_x{};
+  Evaluation best_eval;
+
+  double Run(const double* x) {
+    if (simulations + set->size() > options->budget) {
+      budget_spent = true;
+      if (current) nlopt_force_stop(current);
+      return best;
+    }
+    const model::ControllerSettings g = FromX(base->gains.controller, x);
+    const Evaluation e = Evaluate(*base, g, *set, options->spec, options->threads);
+    simulations += set->size();
+    ++evaluations;
+    if (e.objective < best) {
+      best = e.objective;
+      std::copy(x, x + 3, best_x.begin());
+      best_eval = e;
+    }
+    return std::min(e.objective, 1e6);  // a NaN metric is +inf: the optimizer needs a number
+  }
+};
+
+double Objective(unsigned /*n*/, const double* x, double* /*grad*/, void* data) {
+  return static_cast<Search*>(data)->Run(x);
+}
+
+void Optimize(nlopt_algorithm algorithm, Search* search, X x0, const X& lo, const X& hi,
+              std::size_t evaluations) {
+  if (evaluations == 0 || search->budget_spent) return;
+  nlopt_opt opt = nlopt_create(algorithm, 3);
+  PNEUMO_CHECK(opt != nullptr);
+  nlopt_set_lower_bounds(opt, lo.data());
+  nlopt_set_upper_bounds(opt, hi.data());
+  nlopt_set_min_objective(opt, Objective, search);
+  nlopt_set_maxeval(opt, static_cast<int>(evaluations));
+  if (algorithm == NLOPT_LN_SBPLX) {
+    // Steps of ~20 % in each gain; stop when the gains move by less than 0.5 %.
+    const X step{0.2, 0.2, 0.2};
+    nlopt_set_initial_step(opt, step.data());
+    nlopt_set_xtol_abs1(opt, 5e-3);
+  }
+  search->current = opt;
+  double value = 0.0;
+  // A negative status (the forced stop at the end of the budget, a roundoff stop) still leaves
+  // the best point in `search`; invalid arguments are our bug.
+  const nlopt_result status = nlopt_optimize(opt, x0.data(), &value);
+  PNEUMO_CHECK(status != NLOPT_INVALID_ARGS);
+  search->current = nullptr;
+  nlopt_destroy(opt);
+}
+
+void Say(const TuneOptions& o, const char* format, auto... args) {
+  if (!o.progress) return;
+  char line[400];
+  std::snprintf(line, sizeof line, format, args...);
+  o.progress(line);
+}
+
+}  // namespace
+
+TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
+  const GainBounds& b = options.bounds;
+  if (options.spec.rules.empty()) throw std::invalid_argument("tune: the spec has no rules");
+  if (!(0 < b.alpha_m_min && b.alpha_m_min < b.alpha_m_max && 1 < b.ratio_min &&
+        b.ratio_min < b.ratio_max && 0 < b.lambda_min_per_s && b.lambda_min_per_s < b.lambda_max_per_s))
+    throw std::invalid_argument("tune: gain bounds must satisfy 0 < min < max and alpha_M / alpha_m > 1");
+  if (options.threads < 1) throw std::invalid_argument("tune: threads must be >= 1");
+  const auto started = std::chrono::steady_clock::now();
+
+  validate::Scenario base = base_in;
+  base.gains.certificate = nullptr;  // the law copies the gains per worker: keep them small
+  base.gains.validation = nullptr;
+  base.metrics.sliding_band_m_s = options.spec.sliding_band_m_s;
+  const X lo{std::log(b.alpha_m_min), std::log(b.ratio_min), std::log(b.lambda_min_per_s)};
+  const X hi{std::log(b.alpha_m_max), std::log(b.ratio_max), std::log(b.lambda_max_per_s)};
+
+  TuneResult out;
+  // Sensor seeds of their own: the validation that follows (seed `options.seed`) meets other
+  // noise than the gains were tuned on, even at the corners.
+  out.scenarios = InitialScenarios(base.box, options.lhs_scenarios,
+                                   validate::SampleSeed(options.seed, 0x74756e65));
+  Search search{.base = &base, .options = &options, .set = &out.scenarios, .current = nullptr,
+                .simulations = 0, .evaluations = 0, .budget_spent = false, .best = INFINITY,
+                .best_x = {}, .best_eval = {}};
+
+  if (options.start) {
+    // The start as given (not through exp(log(.)), which moves it by an ulp); it becomes the
+    // incumbent when it lies inside the search box.
+    model::ControllerSettings g = *options.start;
+    g.sample_time_s = base.gains.controller.sample_time_s;
+    g.u_max_V = base.gains.controller.u_max_V;
+    const Evaluation e = Evaluate(base, g, out.scenarios, options.spec, options.threads);
+    search.simulations += out.scenarios.size();
+    ++search.evaluations;
+    out.start_objective = e.objective;
+    const X x = ToX(g);
+    if (x == Clamp(x, lo, hi)) search.best = e.objective, search.best_x = x, search.best_eval = e;
+    Say(options, "start alpha_m %.4g, alpha_M %.4g, lambda %.4g: J = %.4g over %zu scenarios",
+        g.alpha_m, g.alpha_M, g.lambda_per_s, e.objective, out.scenarios.size());
+  }
+  std::size_t round_index = 0;
+  for (; round_index < options.max_rounds && !search.budget_spent; ++round_index) {
+    const std::size_t before = search.simulations;
+    // Scenarios were added: the incumbent's value on the grown set is what the new round beats.
+    if (round_index > 0) {
+      const X incumbent = search.best_x;
+      const double previous = search.best;
+      search.best = INFINITY;
+      search.Run(incumbent.data());
+      if (!std::isfinite(search.best)) {  // no budget left to re-evaluate it
+        search.best = previous;
+        break;
+      }
+    } else {
+      const X center{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+      Optimize(NLOPT_GN_DIRECT_L, &search, std::isfinite(search.best) ? search.best_x : center,
+               lo, hi, options.global_evaluations);
+    }
+    Optimize(NLOPT_LN_SBPLX, &search, search.best_x, lo, hi, options.local_evaluations);
+    if (!std::isfinite(search.best)) break;  // not one evaluation fitted the budget
+
+    Round r;
+    r.gains = FromX(base.gains.controller, search.best_x.data());
+    r.objective = search.best;
+    r.scenarios = out.scenarios.size();
+    Say(options, "round %zu: alpha_m %.4g, alpha_M %.4g, lambda %.4g: J = %.4g over %zu scenarios "
+        "(binding: %s)", round_index + 1, r.gains.alpha_m, r.gains.alpha_M, r.gains.lambda_per_s,
+        r.objective, r.scenarios, options.spec.rules[search.best_eval.binding_rule].name.c_str());
+
+    // The falsifier: the worst point of the whole box for these gains. Fresh plants each round
+    // (a Latin-hypercube batch with sensor seeds of its own), then the NLopt worst-case search
+    // from the worst runs of the set and the batch.
+    const std::size_t left = options.budget - std::min(options.budget, search.simulations);
+    if (left < out.scenarios.size() + options.falsify_batch + 1) {
+      search.budget_spent = true;
+      r.simulations = search.simulations - before;
+      out.rounds.push_back(r);
+      break;
+    }
+    validate::Scenario current = base;
+    current.gains.controller = r.gains;
+    validate::MonteCarloOptions mc;
+    mc.threads = options.threads;
+    std::vector<validate::Sample> batch;
+    if (options.falsify_batch > 0) {
+      const validate::SamplePlan plan(base.box, {options.falsify_batch,
+                                                 validate::SampleSeed(options.seed, 0x66616c73 + round_index),
+                                                 validate::SamplingMethod::kLatinHypercube, false});
+      for (std::size_t i = 1; i < plan.size(); ++i) batch.push_back(plan.At(i));
+    }
+    std::vector<validate::RunRecord> runs = validate::RunSamples(current, out.scenarios, mc).runs;
+    const std::vector<validate::RunRecord> batch_runs = validate::RunSamples(current, batch, mc).runs;
+    runs.insert(runs.end(), batch_runs.begin(), batch_runs.end());
+    search.simulations += runs.size();
+    const auto score = [&options](const validate::RunResult& run) {
+      return validate::WorstRuleExcess(options.spec, run).excess;
+    };
+    validate::FalsifyOptions fo;
+    fo.budget = std::min(options.falsify_budget, std::max<std::size_t>(1, left - runs.size()));
+    fo.seed = options.seed + round_index;
+    fo.score = score;
+    const validate::FalsifyResult w = validate::FindWorstCase(current, runs, options.spec, fo);
+    search.simulations += w.simulations;
+    // What joins the set: the batch's worst run and the search's point, when each breaks the
+    // spec and is worse than the set already knows.
+    const auto joins = [&](double excess) { return excess > 1.0 && excess > r.objective * (1.0 + 1e-9); };
+    std::vector<validate::Sample> found;
+    std::size_t worst_batch = 0;
+    for (std::size_t i = 1; i < batch_runs.size(); ++i)
+      if (score(batch_runs[i].result) > score(batch_runs[worst_batch].result)) worst_batch = i;
+    if (!batch_runs.empty() && joins(score(batch_runs[worst_batch].result)))
+      found.push_back(batch_runs[worst_batch].sample);
+    if (joins(w.score)) {
+      validate::Sample s;
+      s.kind = validate::SampleKind::kRandom;
+      s.perturbation = w.worst;
+      s.sensor_seed = w.sensor_seed;
+      found.push_back(s);
+    }
+    r.falsifier_score = std::max(w.score, batch_runs.empty() ? 0.0 : score(batch_runs[worst_batch].result));
+    r.falsifier_point = w.worst;
+    r.added = !found.empty();
+    r.simulations = search.simulations - before;
+    Say(options, "round %zu: falsifier, %zu fresh plants and %zu searched over the whole box: worst J = %.4g%s",
+        round_index + 1, batch_runs.size(), w.simulations, r.falsifier_score,
+        r.added ? " (breaks the spec: added to the scenarios)" : " (no violation beyond the set's)");
+    out.rounds.push_back(r);
+    if (!r.added) {
+      out.stop_reason = "the falsifier found no point of the box worse than the scenario set and the spec";
+      break;
+    }
+    for (validate::Sample& s : found) {
+      s.index = out.scenarios.size();
+      out.scenarios.push_back(s);
+    }
+  }
+  if (out.stop_reason.empty())
+    out.stop_reason = search.budget_spent ? "the simulation budget is spent"
+                                          : "the falsifier still breaks the spec after the last round";
+  if (!std::isfinite(search.best))
+    throw std::invalid_argument("tune: the budget does not allow one evaluation of " +
+                                std::to_string(out.scenarios.size()) + " scenarios");
+  out.gains = FromX(base.gains.controller, search.best_x.data());
+  // The objective on the final set (the last scenario may have been added after the search).
+  out.final = Evaluate(base, out.gains, out.scenarios, options.spec, options.threads);
+  out.simulations = search.simulations + out.scenarios.size();
+  out.evaluations = search.evaluations + 1;
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return out;
+}
+
+}  // namespace pneumo::tune
