@@ -36,5 +36,22 @@ void BM_SynthesizeTableI(benchmark::State& state) {
 }
 BENCHMARK(BM_SynthesizeTableI)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// What the pipeline runs: the model and box identified from the sample logs, the gentle
+// trajectory's tube (no gains exist on the paper's: that case is the cheap "none" above).
+void BM_SynthesizeIdentifiedGentleTube(benchmark::State& state) {
+  const model::Model m = model::ReadModel(PNEUMO_SOURCE_DIR "/data/identified_model.json");
+  const model::UncertaintyBox box = model::ReadBox(PNEUMO_SOURCE_DIR "/data/identified_box.json");
+  const model::Trajectory gentle = model::ReadTrajectory(PNEUMO_SOURCE_DIR "/data/trajectory_gentle.json");
+  synthesize::SynthesizeOptions o;
+  o.domain_kind = synthesize::DomainKind::kTube;
+  for (auto _ : state) {
+    const auto r = synthesize::Synthesize(m, box, gentle, o);
+    state.counters["found"] = r.found;
+    state.counters["box_fraction"] = r.box_fraction;
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_SynthesizeIdentifiedGentleTube)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+
 }  // namespace
 BENCHMARK_MAIN();

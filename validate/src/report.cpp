@@ -10,6 +10,7 @@
 #include "gnuplot.hpp"
 #include "pneumo/model/atomic_file.hpp"
 #include "pneumo/model/log_io.hpp"
+#include "pneumo/model/model_plant.hpp"
 #include "pneumo/validate/metric_table.hpp"
 #include "pneumo/validate/monte_carlo.hpp"
 #include "pneumo/validate/validation_json.hpp"
@@ -286,13 +287,21 @@ ReportOutcome WriteReport(const std::string& dir, const ValidationResult& r, con
   md << "## Setup\n\n| | |\n|---|---|\n";
   md << "| command | `" << options.command_line << "` |\n";
   md << "| plant | " << ToString(sc.plant)
-     << (sc.plant == PlantKind::kModel ? " (eq. 1-4, Coulomb stick-slip, RK4 " + F("%.3g ms", 1e3 * sc.model_max_step_s) + ")"
+     << (sc.plant == PlantKind::kModel ? " (eq. 1-4, Coulomb stick-slip breaking loose at " +
+                                             F("%.3g", model::BreakawayRatio(sc.gains.model)) + " x Coulomb, RK4 " +
+                                             F("%.3g ms", 1e3 * sc.model_max_step_s) + ")"
                                        : " (virtual rig: ISO 6358 valves with spool lag and leakage, Stribeck stick-slip, end stops)")
      << " |\n";
   md << "| gains | alpha_m " << sc.gains.controller.alpha_m << " m/s^3, alpha_M "
      << sc.gains.controller.alpha_M << " m/s^3, lambda " << sc.gains.controller.lambda_per_s
      << " 1/s, Ts " << 1e3 * Ts << " ms, u_max " << sc.gains.controller.u_max_V << " V |\n";
-  md << "| certificate | " << (sc.gains.certificate.is_null() ? "none" : "present") << " |\n";
+  // What eq. 18 proves, stated beside (never merged with) what this validation shows.
+  const nlohmann::json& c = sc.gains.certificate;
+  md << "| certificate (eq. 18) | "
+     << (!c.is_object() ? std::string("none")
+         : c.value("holds", false) ? "convergence proven on " + F("%.3g", c.value("box_fraction", 1.0)) + " of its box"
+                                   : std::string("convergence not proven (eq. 18 does not hold for these gains)"))
+     << " |\n";
   md << "| trajectory | " << sc.trajectory.segments().size() << " segments, "
      << F("%.4g s", sc.trajectory.duration_s()) << " |\n";
   md << "| box | " << F("mass ±%.3g %%, viscous ±%.3g %%, dry friction ±%.3g %%, phi ±%.3g %%, psi ±%.3g %%",

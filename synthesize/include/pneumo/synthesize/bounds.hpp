@@ -28,7 +28,7 @@ struct BoundsOptions {
   double gap_tolerance{0.05};
   std::size_t max_boxes{300'000};     // interval evaluations per bound, over all threads
   int threads{2};
-  int global_evaluations{4000};       // NLopt evaluations per domain box (lower side)
+  int global_evaluations{500};        // NLopt evaluations per domain box (lower side)
 };
 
 // A point of domain x box x u-sign x friction at which a value is reached.
