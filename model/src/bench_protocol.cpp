@@ -51,7 +51,7 @@ void EncodeMeasurement(const BenchMeasurement& m, MeasurementDatagram* out) noex
   PutF64(p + 32, m.measurement.y_m);
   PutF64(p + 40, m.measurement.v_m_s);
   PutU32(p + 48, m.measurement.status);
-  PutU32(p + 52, 0);
+  PutU32(p + 52, m.applied_seq);
 }
 
 void EncodeCommand(const BenchCommand& c, CommandDatagram* out) noexcept {
@@ -76,6 +76,7 @@ DecodeStatus DecodeMeasurement(std::span<const std::uint8_t> bytes,
   m.measurement.y_m = GetF64(p + 32);
   m.measurement.v_m_s = GetF64(p + 40);
   m.measurement.status = GetU32(p + 48);
+  m.applied_seq = GetU32(p + 52);
   const Measurement& x = m.measurement;
   if (!(std::isfinite(x.t_s) && std::isfinite(x.p_P_Pa) && std::isfinite(x.p_N_Pa) &&
         std::isfinite(x.y_m) && std::isfinite(x.v_m_s))) {

@@ -12,7 +12,8 @@ namespace {
 BenchMeasurement Sample() {
   return {.seq = 0x01020304u,
           .measurement = {.t_s = 1.25, .p_P_Pa = 401234.5, .p_N_Pa = 399876.1, .y_m = -0.125,
-                          .v_m_s = 0.5, .status = kStatusEndStop | kStatusWatchdog}};
+                          .v_m_s = 0.5, .status = kStatusEndStop | kStatusWatchdog},
+          .applied_seq = 0x01020303u};
 }
 
 TEST(BenchProtocol, MeasurementRoundTrips) {
@@ -27,6 +28,7 @@ TEST(BenchProtocol, MeasurementRoundTrips) {
   EXPECT_EQ(back.measurement.y_m, -0.125);
   EXPECT_EQ(back.measurement.v_m_s, 0.5);
   EXPECT_EQ(back.measurement.status, kStatusEndStop | kStatusWatchdog);
+  EXPECT_EQ(back.applied_seq, 0x01020303u);
 }
 
 TEST(BenchProtocol, MeasurementHasTheLayoutOfFormatsMd) {
@@ -43,7 +45,8 @@ TEST(BenchProtocol, MeasurementHasTheLayoutOfFormatsMd) {
   std::memcpy(&y, d.data() + 32, 8);
   EXPECT_EQ(y, -0.125);
   EXPECT_EQ(d[48], kStatusEndStop | kStatusWatchdog);
-  for (int i = 52; i < 56; ++i) EXPECT_EQ(d[i], 0) << "reserved byte " << i;
+  EXPECT_EQ(d[52], 0x03) << "applied_seq at offset 52, little-endian";
+  EXPECT_EQ(d[55], 0x01);
 }
 
 TEST(BenchProtocol, CommandRoundTripsWithItsLayout) {
@@ -120,6 +123,17 @@ TEST(BenchProtocol, SeqOrderSurvivesTheWrap) {
   EXPECT_FALSE(SeqNewer(1, 2));
   EXPECT_TRUE(SeqNewer(0, 0xffffffffu));
   EXPECT_TRUE(SeqNewer(3, 0xfffffff0u));
+}
+
+TEST(BenchProtocol, SeqWrapsSkippingTheReservedZero) {
+  EXPECT_EQ(NextSeq(1), 2u);
+  EXPECT_EQ(NextSeq(0xffffffffu), 1u);
+  EXPECT_EQ(SeqSteps(0, 1), 1u);
+  EXPECT_EQ(SeqSteps(7, 7), 0u);
+  EXPECT_EQ(SeqSteps(5, 9), 4u);
+  EXPECT_EQ(SeqSteps(0xfffffffeu, 0xffffffffu), 1u);
+  EXPECT_EQ(SeqSteps(0xffffffffu, 1), 1u);
+  EXPECT_EQ(SeqSteps(0xfffffff0u, 3), 18u);  // 15 up to 0xffffffff, then 1, 2, 3
 }
 
 }  // namespace
