@@ -27,14 +27,6 @@ std::int64_t MonotonicNs() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-void SleepUntil(std::int64_t t_ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
-
 std::runtime_error SystemError(const std::string& what) {
   return std::runtime_error(what + ": " + std::strerror(errno));
 }
@@ -121,42 +113,20 @@ BenchServerResult BenchServer::Run(const std::atomic<bool>* interrupt) {
   const auto send_now = [&](const model::MeasurementDatagram& d) {
     (void)send(fd_, d.data(), d.size(), 0);
   };
-  const auto flush_delayed_until = [&](std::int64_t t_ns) {
-    // Sends the delayed datagrams due before t_ns, in time order, sleeping until each.
-    for (;;) {
-      std::size_t best = delayed_count;
-      for (std::size_t i = 0; i < delayed_count; ++i)
-        if (delayed[i].send_ns <= t_ns && (best == delayed_count || delayed[i].send_ns < delayed[best].send_ns))
-          best = i;
-      if (best == delayed_count) return;
-      SleepUntil(delayed[best].send_ns);
-      send_now(delayed[best].datagram);
-      delayed[best] = delayed[--delayed_count];
-    }
-  };
 
   double u_V = 0.0;
-  bool has_command = false;
+  bool has_command = false, fresh = false, stop = false;
   std::uint32_t last_command_seq = 0;  // the hello's
-  long ticks_without_command = 0;
-  model::Measurement frozen{};
-  for (std::uint32_t seq = 1;; ++seq) {
-    const std::int64_t tick = t0 + static_cast<std::int64_t>(seq - 1) * period_ns;
-    flush_delayed_until(tick);
-    SleepUntil(tick);
-    if (interrupted()) {
-      result.end = "interrupted";
-      break;
-    }
-
-    // The newest valid command since the last tick.
-    bool fresh = false, stop = false;
+  std::uint32_t stop_seq = 0;
+  // Reads every queued command. A stop is honoured whatever its seq (formats.md: the controller
+  // may stop after a timeout, with no newer measurement to answer); others only when newer.
+  const auto read_commands = [&] {
     for (;;) {
       std::uint8_t buffer[model::kCommandDatagramBytes + 1];
       const ssize_t n = recv(fd_, buffer, sizeof buffer, MSG_TRUNC);
       if (n < 0) {
         if (errno == EINTR) continue;
-        break;
+        return;
       }
       if (draw(faults.drop_fraction)) {
         ++result.injected_drops;
@@ -173,6 +143,11 @@ BenchServerResult BenchServer::Run(const std::atomic<bool>* interrupt) {
         case model::DecodeStatus::kWrongMagic: ++result.dropped_wrong_magic; continue;
         case model::DecodeStatus::kNonFinite: ++result.dropped_non_finite; continue;
       }
+      if (c.flags & model::kCommandStop) {
+        stop = true;
+        stop_seq = c.seq;
+        return;
+      }
       if (!model::SeqNewer(c.seq, last_command_seq)) {
         ++result.dropped_old_seq;
         continue;
@@ -180,41 +155,83 @@ BenchServerResult BenchServer::Run(const std::atomic<bool>* interrupt) {
       last_command_seq = c.seq;
       u_V = c.u_V;
       fresh = true;
-      stop = stop || (c.flags & model::kCommandStop) != 0;
       ++result.commands_applied;
     }
+  };
+  // Until t_ns: reads commands as they come (a stop ends the wait at once) and sends the delayed
+  // measurements when they are due, in time order.
+  const auto serve_until = [&](std::int64_t t_ns) {
+    for (;;) {
+      read_commands();
+      if (stop) return;
+      std::size_t best = delayed_count;
+      for (std::size_t i = 0; i < delayed_count; ++i)
+        if (best == delayed_count || delayed[i].send_ns < delayed[best].send_ns) best = i;
+      const std::int64_t now = MonotonicNs();
+      if (best != delayed_count && delayed[best].send_ns <= std::min(now, t_ns)) {
+        send_now(delayed[best].datagram);
+        delayed[best] = delayed[--delayed_count];
+        continue;
+      }
+      if (now >= t_ns) return;
+      const std::int64_t until =
+          best != delayed_count ? std::min(t_ns, delayed[best].send_ns) : t_ns;
+      const std::int64_t left_ns = std::max<std::int64_t>(0, until - now);
+      pollfd p{fd_, POLLIN, 0};
+      const timespec timeout{static_cast<time_t>(left_ns / 1'000'000'000),
+                             static_cast<long>(left_ns % 1'000'000'000)};
+      (void)ppoll(&p, 1, &timeout, nullptr);
+    }
+  };
+
+  long ticks_without_command = 0;
+  model::Measurement frozen{};
+  std::uint32_t seq = options_.first_seq == 0 ? 1u : options_.first_seq;
+  // Sample k (1, 2, ...) goes out at t0 + (k - 1) Ts with t_s = (k - 1) Ts; its seq counts from
+  // first_seq, wrapping past 2^32 - 1 to 1. The faults are keyed on k.
+  for (long k = 1;; ++k, seq = model::NextSeq(seq)) {
+    const std::int64_t tick = t0 + static_cast<std::int64_t>(k - 1) * period_ns;
+    serve_until(tick);
+    if (stop) {
+      result.end = "stopped by the controller (stop seq " + std::to_string(stop_seq) + ")";
+      break;
+    }
+    if (interrupted()) {
+      result.end = "interrupted";
+      break;
+    }
+
     if (fresh) {
       has_command = true;
       ticks_without_command = 0;
-    } else if (seq > 1) {
+    } else if (k > 1) {  // the watchdog starts with the first measurement sent
       ++ticks_without_command;
     }
+    fresh = false;
     const bool watchdog = ticks_without_command >= options_.watchdog_samples;
-    if (watchdog || stop) u_V = 0.0;
-    if (watchdog && seq > 1) ++result.watchdog_samples;
-    if (seq > 1) rig.Advance(u_V, Ts);
-    if (stop) {
-      result.end = "stopped by the controller at seq " + std::to_string(last_command_seq);
-      break;
-    }
+    if (watchdog) u_V = 0.0;
+    if (watchdog && k > 1) ++result.watchdog_samples;
+    if (k > 1) rig.Advance(u_V, Ts);
+    // The command just integrated over [t_{k-1}, t_k] (0: none, or the watchdog's u = 0).
+    const std::uint32_t applied_seq = (watchdog || k == 1) ? 0u : last_command_seq;
     if (has_command && ticks_without_command >= idle_limit) {
       result.end = "no command for " + std::to_string(options_.idle_timeout_s) +
                    " s: the controller is gone";
       break;
     }
-    if (options_.duration_s > 0.0 && static_cast<double>(seq - 1) * Ts > options_.duration_s) {
+    if (options_.duration_s > 0.0 && static_cast<double>(k - 1) * Ts > options_.duration_s) {
       result.end = "duration reached";
       break;
     }
-    if (faults.stop_after >= 0 && static_cast<long>(seq) > faults.stop_after) {
+    if (faults.stop_after >= 0 && k > faults.stop_after) {
       result.end = "went silent after seq " + std::to_string(faults.stop_after) +
                    " (fault injection)";
       break;
     }
 
     model::Measurement m = rig.Measure();
-    m.t_s = static_cast<double>(seq - 1) * Ts;
-    if (faults.freeze_after >= 0 && static_cast<long>(seq) >= faults.freeze_after) {
+    m.t_s = static_cast<double>(k - 1) * Ts;
+    if (faults.freeze_after >= 0 && k >= faults.freeze_after) {
       const double t_s = m.t_s;
       const std::uint32_t status = m.status;
       m = frozen;
@@ -223,12 +240,12 @@ BenchServerResult BenchServer::Run(const std::atomic<bool>* interrupt) {
     } else {
       frozen = m;
     }
-    if (faults.nan_after >= 0 && static_cast<long>(seq) >= faults.nan_after)
+    if (faults.nan_after >= 0 && k >= faults.nan_after)
       m.p_P_Pa = std::numeric_limits<double>::quiet_NaN();
     if (watchdog) m.status |= model::kStatusWatchdog;
 
     model::MeasurementDatagram datagram;
-    model::EncodeMeasurement({.seq = seq, .measurement = m}, &datagram);
+    model::EncodeMeasurement({.seq = seq, .measurement = m, .applied_seq = applied_seq}, &datagram);
     ++result.samples_sent;
     if (draw(faults.drop_fraction)) {
       ++result.injected_drops;

@@ -121,7 +121,8 @@ void Controller::Prepare(const BenchSample& first) {
   supervisor_.Reset();
   first_ = first;
   seq0_ = first.seq;
-  last_seq_ = first.seq - 1;  // the first sample has gap 1
+  last_seq_ = first.seq == 1 ? 0u : first.seq - 1;  // the first sample has gap 1
+  last_sent_seq_ = 0;
   offset_ns_ = first.arrival_ns;
   last_arrival_ns_ = first.arrival_ns;
   timeouts_since_sample_ = 0;
@@ -132,15 +133,25 @@ void Controller::Prepare(const BenchSample& first) {
   log_->StartDrain();
 }
 
-void Controller::SendStop() noexcept {
-  (void)bench_->Send({.seq = last_seq_, .u_V = 0.0, .flags = model::kCommandStop});
+std::uint32_t Controller::FreshSeq() const noexcept {
+  if (last_sent_seq_ == 0 || model::SeqNewer(last_seq_, last_sent_seq_)) return last_seq_;
+  return model::NextSeq(last_sent_seq_);
+}
+
+void Controller::Send(const model::BenchCommand& command) noexcept {
+  if (command.flags & model::kCommandStop) {
+    SendStop(bench_, command.seq);
+  } else {
+    (void)bench_->Send(command);
+  }
+  last_sent_seq_ = command.seq;
 }
 
 bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
   const std::int64_t received_ns = SteadyNs();
-  const std::uint32_t gap = sample.seq - last_seq_;
+  const std::uint32_t gap = model::SeqSteps(last_seq_, sample.seq);
   stats_.missed += gap - 1;
-  const std::uint32_t index = sample.seq - seq0_;
+  const std::uint32_t index = model::SeqSteps(seq0_, sample.seq);
   const double t_s = static_cast<double>(index) * gains_.controller.sample_time_s;
 
   // Expected arrival: the earliest arrival seen, relative to the sample clock.
@@ -160,22 +171,24 @@ bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
   const model::LawOutput out = law_.Step(m, ref);
   *trip = supervisor_.Check(m, gap, late, out.u_V);
   const bool end = index >= last_index_;
-  const bool stop = *trip || end;
+  bool stop = *trip || end;
+  // The record goes to the logger before the command leaves: when the ring is full the command
+  // becomes the stop, answering this (fresh) sample, rather than a stop after it.
+  if (Loggable(m)) {
+    const LogRecord record{t_s, stop ? 0.0 : out.u_V, m.p_P_Pa, m.p_N_Pa, m.y_m, m.v_m_s, ref.y_m};
+    if (!log_->Push(record) && !stop) {
+      *trip = {TripReason::kLoggerOverrun, 0.0};
+      stop = true;
+    }
+  }
   const model::BenchCommand command{.seq = sample.seq,
                                     .u_V = stop ? 0.0 : out.u_V,
                                     .flags = stop ? model::kCommandStop : 0u};
-  (void)bench_->Send(command);
+  Send(command);
   if (compute_ns_.size() < compute_ns_.capacity()) compute_ns_.push_back(SteadyNs() - received_ns);
   ++stats_.samples;
   stop_time_s_ = t_s;
 
-  if (Loggable(m)) {
-    const LogRecord record{t_s, command.u_V, m.p_P_Pa, m.p_N_Pa, m.y_m, m.v_m_s, ref.y_m};
-    if (!log_->Push(record) && !stop) {
-      *trip = {TripReason::kLoggerOverrun, 0.0};
-      SendStop();
-    }
-  }
   if (*trip) {
     trip_ = *trip;
     stop_ = StopKind::kTripped;
@@ -199,12 +212,13 @@ StopKind Controller::RunLoop(const std::atomic<bool>* interrupt) noexcept {
     }
     if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed)) {
       stop_ = StopKind::kInterrupted;
-      SendStop();
+      Send({.seq = FreshSeq(), .u_V = 0.0, .flags = model::kCommandStop});
       break;
     }
-    const std::uint32_t next = last_seq_ + 1 + static_cast<std::uint32_t>(timeouts_since_sample_);
-    const std::int64_t expected_ns =
-        offset_ns_ + static_cast<std::int64_t>(next - seq0_) * period_ns_;
+    // Index (seq - seq_0 steps) of the sample awaited.
+    const std::uint32_t next = model::SeqSteps(seq0_, last_seq_) + 1 +
+                               static_cast<std::uint32_t>(timeouts_since_sample_);
+    const std::int64_t expected_ns = offset_ns_ + static_cast<std::int64_t>(next) * period_ns_;
     const WaitStatus status = bench_->Wait(expected_ns + tolerance_ns_, &sample);
     Trip trip;
     switch (status) {
@@ -220,9 +234,8 @@ StopKind Controller::RunLoop(const std::atomic<bool>* interrupt) noexcept {
     if (trip) {
       trip_ = trip;
       stop_ = StopKind::kTripped;
-      stop_time_s_ = static_cast<double>(static_cast<std::uint32_t>(next - seq0_)) *
-                     gains_.controller.sample_time_s;
-      SendStop();
+      stop_time_s_ = static_cast<double>(next) * gains_.controller.sample_time_s;
+      Send({.seq = FreshSeq(), .u_V = 0.0, .flags = model::kCommandStop});
       break;
     }
   }

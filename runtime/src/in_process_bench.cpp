@@ -43,6 +43,7 @@ BenchSample InProcessBench::Sample() noexcept {
   BenchSample s;
   s.seq = seq_;
   s.measurement = plant_->Measure();
+  s.applied_seq = applied_seq_;
   if (samples_without_command_ >= options_.watchdog_samples)
     s.measurement.status |= model::kStatusWatchdog;
   s.arrival_ns = options_.clock == Clock::kSimulated ? static_cast<std::int64_t>(seq_) * period_ns_
@@ -55,6 +56,7 @@ BenchSample InProcessBench::Start() {
   plant_->Reset(options_.initial_position_m);
   seq_ = 1;
   u_V_ = 0.0;
+  command_seq_ = applied_seq_ = 0;
   has_new_command_ = false;
   samples_without_command_ = 0;
   stopped_ = false;
@@ -76,7 +78,9 @@ WaitStatus InProcessBench::Wait(std::int64_t deadline_ns, BenchSample* out) noex
     samples_without_command_ = 0;
   } else if (++samples_without_command_ >= options_.watchdog_samples) {
     u_V_ = 0.0;
+    command_seq_ = 0;
   }
+  applied_seq_ = command_seq_;
   has_new_command_ = false;
   plant_->Advance(u_V_, options_.sample_time_s);
   ++seq_;
@@ -91,16 +95,18 @@ bool InProcessBench::Send(const model::BenchCommand& command) noexcept {
     ++counters_.non_finite;
     return true;  // dropped by the bench, as over the link
   }
+  if (command.flags & model::kCommandStop) {  // whatever its seq (formats.md)
+    u_V_ = 0.0;
+    stopped_ = true;
+    return true;
+  }
   if (command.seq != seq_) {  // answers an older sample: the bench drops it
     ++counters_.old_seq;
     return true;
   }
   u_V_ = command.u_V;
+  command_seq_ = command.seq;
   has_new_command_ = true;
-  if (command.flags & model::kCommandStop) {
-    u_V_ = 0.0;
-    stopped_ = true;
-  }
   return true;
 }
 

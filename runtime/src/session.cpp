@@ -20,7 +20,7 @@ RunReport RunSession(Bench* bench, const model::Gains& gains, const std::string&
     c->Prepare(first);
   } catch (...) {
     // Refused before the loop: valves to null and the bench stopped, then the reason.
-    (void)bench->Send({.seq = first.seq, .u_V = 0.0, .flags = model::kCommandStop});
+    SendStop(bench, first.seq);  // not answered yet: a fresh seq
     throw;
   }
   (void)c->RunLoop(interrupt);

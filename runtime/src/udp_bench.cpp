@@ -112,6 +112,7 @@ bool UdpBench::Drain(BenchSample* out, bool* bad_sensor) noexcept {
     last_seq_ = m.seq;
     out->seq = m.seq;
     out->measurement = m.measurement;
+    out->applied_seq = m.applied_seq;
     out->arrival_ns = now;
     got = true;
   }

@@ -4,14 +4,15 @@
 // command.
 //
 // Session: the server waits for any valid command datagram (the controller's "hello", seq 0) and
-// answers its sender from then on, with seq 1, 2, ... and t_s = (seq - 1) Ts. At the tick of
-// sample k it integrates the rig over [t_{k-1}, t_k] with the newest valid command (the one
-// answering sample k-1 normally: the virtual rig takes it as applied on arrival, a transport
-// delay << Ts), then samples the sensors and sends. A command whose seq is not newer than the
-// last applied one is dropped, as are datagrams of the wrong size or magic or with a non-finite
-// u (all counted). Watchdog: after `watchdog_samples` ticks without a valid command u = 0 and
-// status bit 2 is set until commands come again. A command with the stop flag puts u = 0 and
-// ends the session.
+// answers its sender from then on, with seq 1, 2, ... (wrapping past 2^32 - 1 to 1) and
+// t_s = (k - 1) Ts for the k-th sample. At the tick of sample k it integrates the rig over
+// [t_{k-1}, t_k] with the newest valid command (the one answering sample k-1 normally: the
+// virtual rig takes it as applied on arrival, a transport delay << Ts), then samples the sensors
+// and sends, with applied_seq that command's seq. A command whose seq is not newer than the last
+// applied one is dropped, as are datagrams of the wrong size or magic or with a non-finite u
+// (all counted). Watchdog: after `watchdog_samples` ticks without a valid command u = 0 and
+// status bit 2 is set until commands come again. Commands are read as they arrive: a command
+// with the stop flag, whatever its seq, puts u = 0 and ends the session at once.
 //
 // Fault injection (for tests): drop a fraction of datagrams both ways, delay a fraction of the
 // measurements, send NaN pressures, freeze the sensors, or stop sending, from a given seq on.
@@ -43,6 +44,7 @@ struct BenchServerOptions {
   double initial_position_m{0.0};
   std::uint64_t seed{1};            // sensor noise and fault draws
   int watchdog_samples{3};
+  std::uint32_t first_seq{1};       // seq of the first measurement (tests start near the wrap)
   BenchFaults faults;
 };
 

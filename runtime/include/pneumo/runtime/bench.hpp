@@ -17,6 +17,7 @@ struct BenchSample {
   std::uint32_t seq{};
   model::Measurement measurement;
   std::int64_t arrival_ns{};  // on the bench's clock (now_ns())
+  std::uint32_t applied_seq{};  // formats.md: the command applied over the period; 0 unknown
 };
 
 enum class WaitStatus {
@@ -59,5 +60,16 @@ class Bench {
   // "udp://127.0.0.1:5555", "sim" ... for messages and the log.
   virtual const char* description() const noexcept = 0;
 };
+
+// A stop is sent this many times: a bench honours it whatever its seq (formats.md), so the
+// repeats are harmless, and one lost datagram no longer leaves the valves to the watchdog.
+inline constexpr int kStopRepeats = 3;
+
+// Valves to null and the bench stopped. `seq` should be newer than every command sent before, so
+// that a bench that drops old commands even for a stop still honours it.
+inline void SendStop(Bench* bench, std::uint32_t seq) noexcept {
+  for (int i = 0; i < kStopRepeats; ++i)
+    (void)bench->Send({.seq = seq, .u_V = 0.0, .flags = model::kCommandStop});
+}
 
 }  // namespace pneumo::runtime

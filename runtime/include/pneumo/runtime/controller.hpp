@@ -92,7 +92,10 @@ class Controller {
  private:
   struct Sample;
   [[nodiscard]] bool Process(const BenchSample& sample, Trip* trip) noexcept;
-  void SendStop() noexcept;
+  // A seq for a stop newer than every command sent: the newest measurement's when it is not
+  // answered yet, else the one after the last command (after a timeout, a NaN, Ctrl-C).
+  std::uint32_t FreshSeq() const noexcept;
+  void Send(const model::BenchCommand& command) noexcept;
 
   Bench* bench_;
   model::Gains gains_;
@@ -109,6 +112,7 @@ class Controller {
   std::int64_t tolerance_ns_{};
   std::int64_t offset_ns_{};        // min over samples of arrival - (seq - seq_0) Ts
   std::uint32_t seq0_{}, last_seq_{};
+  std::uint32_t last_sent_seq_{};   // of the last command sent (0: none yet)
   std::int64_t last_arrival_ns_{};
   std::size_t last_index_{};        // seq - seq_0 of the last sample of the trajectory
   std::size_t timeouts_since_sample_{};

@@ -50,6 +50,8 @@ class InProcessBench final : public Bench {
   std::int64_t start_ns_{};  // CLOCK_MONOTONIC at sample 0 (real time)
   std::uint32_t seq_{};
   double u_V_{};                   // applied over the next period
+  std::uint32_t command_seq_{};    // of the command that set u_V_ (0: none, or the watchdog's)
+  std::uint32_t applied_seq_{};    // of the command applied over the period just ended
   bool has_new_command_{};
   int samples_without_command_{};
   bool stopped_{};

@@ -1,0 +1,142 @@
+// The virtual bench server (pneumo-rig serve) against a test socket playing the controller, and
+// against the real controller over loopback. The outcomes asserted do not depend on timing: the
+// sessions end on the controller's stop, or on a timeout far longer than the test needs.
+#include "pneumo/rig/bench_server.hpp"
+
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <arpa/inet.h>
+
+#include <future>
+#include <optional>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "pneumo/model/bench_protocol.hpp"
+#include "pneumo/runtime/session.hpp"
+#include "pneumo/runtime/udp_bench.hpp"
+#include "runtime/runtime_test_support.hpp"
+
+namespace pneumo::rig {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A UDP socket connected to the server, as a controller's.
+class Peer {
+ public:
+  explicit Peer(std::uint16_t port) {
+    fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(port);
+    inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+    connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr);
+  }
+  ~Peer() { close(fd_); }
+  void Send(const model::BenchCommand& c) {
+    model::CommandDatagram d;
+    model::EncodeCommand(c, &d);
+    (void)send(fd_, d.data(), d.size(), 0);
+  }
+  // The next measurement, or nothing within 5 s (the server ended).
+  std::optional<model::BenchMeasurement> Receive() {
+    pollfd p{fd_, POLLIN, 0};
+    if (poll(&p, 1, 5000) <= 0) return std::nullopt;
+    model::MeasurementDatagram d;
+    if (recv(fd_, d.data(), d.size(), 0) != static_cast<ssize_t>(d.size())) return std::nullopt;
+    model::BenchMeasurement m;
+    if (model::DecodeMeasurement(d, &m) != model::DecodeStatus::kOk) return std::nullopt;
+    return m;
+  }
+
+ private:
+  int fd_{-1};
+};
+
+BenchServerOptions Options() {
+  BenchServerOptions o;
+  o.connect_timeout_s = 10.0;
+  o.idle_timeout_s = 5.0;  // ends a session whose stop was dropped, long after the test's steps
+  o.initial_position_m = -0.125;
+  return o;
+}
+
+TEST(BenchServer, HonoursAStopWithAnAlreadyAnsweredSeq) {
+  BenchServer server(DefaultRigParams(), Options());
+  auto session = std::async(std::launch::async, [&] { return server.Run(nullptr); });
+  Peer peer(server.port());
+  peer.Send({.seq = 0});  // hello
+  const auto first = peer.Receive();
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->seq, 1u) << "measurement seq starts at 1";
+  peer.Send({.seq = first->seq, .u_V = 0.5});
+  peer.Send({.seq = first->seq, .u_V = 0.0, .flags = model::kCommandStop});  // seq already used
+  const BenchServerResult r = session.get();
+  EXPECT_THAT(r.end, HasSubstr("stopped by the controller"));
+}
+
+TEST(BenchServer, HonoursAStopWithSeqZeroBeforeAnyAnswer) {
+  BenchServer server(DefaultRigParams(), Options());
+  auto session = std::async(std::launch::async, [&] { return server.Run(nullptr); });
+  Peer peer(server.port());
+  peer.Send({.seq = 0});
+  ASSERT_TRUE(peer.Receive());
+  peer.Send({.seq = 0, .u_V = 0.0, .flags = model::kCommandStop});
+  EXPECT_THAT(session.get().end, HasSubstr("stopped by the controller"));
+}
+
+TEST(BenchServer, ReportsTheAppliedCommandAndWrapsSeqPastZero) {
+  BenchServerOptions o = Options();
+  o.first_seq = 0xfffffffeu;
+  BenchServer server(DefaultRigParams(), o);
+  auto session = std::async(std::launch::async, [&] { return server.Run(nullptr); });
+  Peer peer(server.port());
+  peer.Send({.seq = 0});
+  std::vector<model::BenchMeasurement> got;
+  for (int i = 0; i < 4; ++i) {
+    const auto m = peer.Receive();
+    ASSERT_TRUE(m);
+    got.push_back(*m);
+    peer.Send({.seq = m->seq, .u_V = 0.0});
+  }
+  peer.Send({.seq = got.back().seq, .u_V = 0.0, .flags = model::kCommandStop});
+  (void)session.get();
+  EXPECT_EQ(got[0].seq, 0xfffffffeu);
+  EXPECT_EQ(got[1].seq, 0xffffffffu);
+  EXPECT_EQ(got[2].seq, 1u) << "seq 0 is skipped";
+  EXPECT_EQ(got[3].seq, 2u);
+  EXPECT_EQ(got[0].applied_seq, 0u) << "nothing applied before the first sample";
+  // Each answer reached the server long before the next tick (loopback), unless the host
+  // stalled: then the bench held the previous command, never a newer one.
+  for (std::size_t k = 1; k < got.size(); ++k) {
+    if (got[k].applied_seq == 0) continue;  // the watchdog's, after a stall
+    EXPECT_LE(model::SeqSteps(got[k].applied_seq, got[k].seq), 3u);
+    EXPECT_GE(model::SeqSteps(got[k].applied_seq, got[k].seq), 1u);
+  }
+}
+
+// `pneumo-rig serve --nan-after N` against the controller: the NaN datagram is dropped, the
+// controller trips and stops the bench with a seq the bench has not seen answered.
+TEST(BenchServer, TheControllersStopAfterANonFiniteMeasurementReachesTheBench) {
+  BenchServerOptions o = Options();
+  o.faults.nan_after = 40;
+  BenchServer server(DefaultRigParams(), o);
+  auto session = std::async(std::launch::async, [&] { return server.Run(nullptr); });
+  runtime::UdpBench bench({.host = "127.0.0.1", .port = server.port(), .connect_timeout_s = 10.0});
+  runtime::SessionOptions options;
+  options.gate.allow_unverified = true;
+  const runtime::RunReport r = runtime::RunSession(
+      &bench, test::HandTunedGains(), "hand.json", model::PaperTrajectory(), options, nullptr);
+  EXPECT_EQ(r.stop, runtime::StopKind::kTripped);
+  const BenchServerResult served = session.get();
+  EXPECT_THAT(served.end, HasSubstr("stopped by the controller"))
+      << "controller: " << r.StopMessage();
+}
+
+}  // namespace
+}  // namespace pneumo::rig

@@ -1,0 +1,89 @@
+// What the loop does when the link misbehaves (issue "safe on a real bench"), on the scripted
+// in-process bench: deterministic, simulated time.
+#include <atomic>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "pneumo/model/bench_protocol.hpp"
+#include "pneumo/runtime/session.hpp"
+#include "runtime/runtime_test_support.hpp"
+#include "runtime/scripted_bench.hpp"
+
+namespace pneumo::runtime {
+namespace {
+
+using ::testing::HasSubstr;
+
+RunReport RunScripted(test::ScriptedBench* bench, const std::atomic<bool>* interrupt = nullptr) {
+  SessionOptions options;
+  options.gate.allow_unverified = true;
+  return RunSession(bench, test::HandTunedGains(), "hand.json", model::PaperTrajectory(), options,
+                    interrupt);
+}
+
+// The stop must reach a bench that drops commands with an old seq: newer than every command
+// sent before it, and repeated.
+void ExpectFreshRepeatedStop(const test::ScriptedBench& bench) {
+  const auto stops = bench.stops();
+  ASSERT_EQ(stops.size(), static_cast<std::size_t>(kStopRepeats));
+  for (const auto& s : stops) {
+    EXPECT_EQ(s.seq, stops.front().seq);
+    EXPECT_EQ(s.u_V, 0.0);
+  }
+  EXPECT_TRUE(model::SeqNewer(stops.front().seq, bench.newest_before_stop()))
+      << "stop seq " << stops.front().seq << " was already answered ("
+      << bench.newest_before_stop() << ")";
+}
+
+TEST(LinkSafety, AStopAfterTimeoutsCarriesAFreshSeq) {
+  test::ScriptedBench bench;
+  bench.silent_from = 300;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped);
+  EXPECT_EQ(r.trip.reason, TripReason::kMissingSamples);
+  ExpectFreshRepeatedStop(bench);
+  BenchSample s;
+  EXPECT_EQ(bench.Wait(0, &s), WaitStatus::kTimeout);  // still silent, as scripted
+}
+
+TEST(LinkSafety, AStopAfterANonFiniteDatagramCarriesAFreshSeq) {
+  test::ScriptedBench bench;
+  bench.bad_sensor_at = 300;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped);
+  EXPECT_EQ(r.trip.reason, TripReason::kNonFiniteSensor);
+  ExpectFreshRepeatedStop(bench);
+  BenchSample s;
+  EXPECT_EQ(bench.Wait(0, &s), WaitStatus::kClosed) << "the bench honoured the stop";
+}
+
+TEST(LinkSafety, AStopAfterCtrlCCarriesAFreshSeq) {
+  test::ScriptedBench bench;
+  std::atomic<bool> interrupt{false};
+  bench.interrupt = &interrupt;
+  bench.interrupt_at = 300;
+  const RunReport r = RunScripted(&bench, &interrupt);
+  ASSERT_EQ(r.stop, StopKind::kInterrupted);
+  ExpectFreshRepeatedStop(bench);
+}
+
+TEST(LinkSafety, TheLastCommandIsARepeatedStop) {
+  test::ScriptedBench bench;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  ExpectFreshRepeatedStop(bench);
+}
+
+TEST(LinkSafety, TheInProcessBenchHonoursAStopWhateverItsSeq) {
+  rig::VirtualRig rig(rig::DefaultRigParams(), {.seed = 1});
+  InProcessBench bench(&rig, {.sample_time_s = 0.004});
+  const BenchSample first = bench.Start();
+  BenchSample s;
+  ASSERT_EQ(bench.Wait(0, &s), WaitStatus::kSample);
+  ASSERT_TRUE(bench.Send({.seq = first.seq, .u_V = 0.0, .flags = model::kCommandStop}));
+  EXPECT_EQ(bench.Wait(0, &s), WaitStatus::kClosed);
+}
+
+}  // namespace
+}  // namespace pneumo::runtime

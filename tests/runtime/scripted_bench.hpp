@@ -1,0 +1,105 @@
+// A bench for the controller's tests: the in-process virtual rig (simulated time) with faults a
+// link can show, injected at a given answered-sample count, and every command the controller
+// sent recorded. Deterministic: no socket, no clock.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+#include "pneumo/model/bench_protocol.hpp"
+#include "pneumo/rig/virtual_rig.hpp"
+#include "pneumo/runtime/in_process_bench.hpp"
+
+namespace pneumo::test {
+
+class ScriptedBench final : public runtime::Bench {
+ public:
+  // From the `n`th Wait() on (counting from 1): -1 never.
+  long silent_from = -1;       // the bench stops sending (every Wait times out)
+  long bad_sensor_at = -1;     // one datagram dropped for a non-finite value
+  long seq_jump_at = -1;       // the bench's seq jumps by seq_jump from there on
+  std::uint32_t seq_jump = 100000;
+  long late_status_at = -1;    // a datagram with these status bits came late (after its successor)
+  std::uint32_t late_status = 0;
+  std::uint32_t first_seq = 1;  // the in-process rig's seq 1 is sent as this (to test the wrap)
+  long interrupt_at = -1;       // sets *interrupt at that Wait()
+  std::atomic<bool>* interrupt = nullptr;
+
+  explicit ScriptedBench(double initial_position_m = -0.125)
+      : rig_(rig::DefaultRigParams(), {.seed = 5}),
+        inner_(&rig_, {.sample_time_s = 0.004, .initial_position_m = initial_position_m}) {}
+
+  std::vector<model::BenchCommand> sent;  // reserved: Send() must not allocate in the loop
+
+  runtime::BenchSample Start() override {
+    sent.reserve(1 << 16);
+    return Outward(inner_.Start());
+  }
+  double sample_time_s() const override { return inner_.sample_time_s(); }
+  [[nodiscard]] runtime::WaitStatus Wait(std::int64_t deadline_ns,
+                                         runtime::BenchSample* out) noexcept override {
+    ++waits_;
+    if (interrupt != nullptr && waits_ == interrupt_at) interrupt->store(true);
+    if (silent_from >= 0 && waits_ >= silent_from) return runtime::WaitStatus::kTimeout;
+    if (waits_ == bad_sensor_at) return runtime::WaitStatus::kBadSensor;
+    const runtime::WaitStatus w = inner_.Wait(deadline_ns, out);
+    if (w == runtime::WaitStatus::kSample) *out = Outward(*out);
+    if (waits_ == late_status_at) pending_status_ |= late_status;
+    return w;
+  }
+  [[nodiscard]] bool Send(const model::BenchCommand& command) noexcept override {
+    if (sent.size() < sent.capacity()) sent.push_back(command);
+    model::BenchCommand inward = command;
+    inward.seq = Inward(command.seq);
+    return inner_.Send(inward);
+  }
+  std::int64_t now_ns() const noexcept override { return inner_.now_ns(); }
+  runtime::BenchCounters counters() const noexcept override { return inner_.counters(); }
+  const char* description() const noexcept override { return "scripted"; }
+
+  // The commands with the stop flag, in order.
+  std::vector<model::BenchCommand> stops() const {
+    std::vector<model::BenchCommand> s;
+    for (const auto& c : sent)
+      if (c.flags & model::kCommandStop) s.push_back(c);
+    return s;
+  }
+  // Commands sent before the first stop: the stop must be newer than all of them.
+  std::uint32_t newest_before_stop() const {
+    std::uint32_t newest = 0;
+    for (const auto& c : sent) {
+      if (c.flags & model::kCommandStop) break;
+      if (c.seq != 0 && (newest == 0 || model::SeqNewer(c.seq, newest))) newest = c.seq;
+    }
+    return newest;
+  }
+
+ private:
+  std::uint32_t Offset() const {
+    return first_seq - 1 + (seq_jump_at >= 0 && waits_ >= seq_jump_at ? seq_jump : 0u);
+  }
+  // The in-process rig counts 1, 2, ...; outward seq skips 0 at the wrap (formats.md).
+  static std::uint32_t Add(std::uint32_t seq, std::uint32_t offset) {
+    const std::uint32_t s = seq + offset;
+    return s < seq ? s + 1 : s;  // wrapped past 0
+  }
+  runtime::BenchSample Outward(runtime::BenchSample s) const {
+    s.seq = Add(s.seq, Offset());
+    if (s.applied_seq != 0) s.applied_seq = Add(s.applied_seq, Offset());
+    return s;
+  }
+  std::uint32_t Inward(std::uint32_t seq) const {
+    if (seq == 0) return 0;
+    const std::uint32_t offset = Offset();
+    const std::uint32_t s = seq - offset;
+    return s > seq ? s - 1 : s;
+  }
+
+  rig::VirtualRig rig_;
+  runtime::InProcessBench inner_;
+  long waits_ = 0;
+  std::uint32_t pending_status_ = 0;
+};
+
+}  // namespace pneumo::test
