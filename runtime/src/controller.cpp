@@ -167,6 +167,7 @@ bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
   timeouts_since_sample_ = 0;
 
   const model::Measurement& m = sample.measurement;
+  last_y_m_ = m.y_m;
   const model::ReferencePoint ref = run_trajectory_.At(t_s);
   const model::LawOutput out = law_.Step(m, ref);
   *trip = supervisor_.Check(m, gap, late, out.u_V);
@@ -220,16 +221,29 @@ StopKind Controller::RunLoop(const std::atomic<bool>* interrupt) noexcept {
                                static_cast<std::uint32_t>(timeouts_since_sample_);
     const std::int64_t expected_ns = offset_ns_ + static_cast<std::int64_t>(next) * period_ns_;
     const WaitStatus status = bench_->Wait(expected_ns + tolerance_ns_, &sample);
-    Trip trip;
+    // A late measurement's status bits count (formats.md): with the sample's own, or alone.
+    const std::uint32_t late_status = bench_->TakeLateStatus();
+    if (status == WaitStatus::kSample) {
+      sample.measurement.status |= late_status;
+      have_sample = true;
+      continue;
+    }
+    Trip trip = supervisor_.CheckStatus(late_status, last_y_m_);
     switch (status) {
-      case WaitStatus::kSample: have_sample = true; continue;
-      case WaitStatus::kTimeout:
+      case WaitStatus::kSample: break;
+      case WaitStatus::kTimeout: {
         ++stats_.timeouts;
         ++timeouts_since_sample_;
-        trip = supervisor_.Missing();
+        const Trip missing = supervisor_.Missing();
+        if (!trip) trip = missing;
         break;
-      case WaitStatus::kBadSensor: trip = {TripReason::kNonFiniteSensor, 0.0}; break;
-      case WaitStatus::kClosed: trip = {TripReason::kBenchClosed, 0.0}; break;
+      }
+      case WaitStatus::kBadSensor:
+        if (!trip) trip = {TripReason::kNonFiniteSensor, 0.0};
+        break;
+      case WaitStatus::kClosed:
+        if (!trip) trip = {TripReason::kBenchClosed, 0.0};
+        break;
     }
     if (trip) {
       trip_ = trip;

@@ -72,6 +72,14 @@ Trip Supervisor::Missing() noexcept {
   return {};
 }
 
+Trip Supervisor::CheckStatus(std::uint32_t status, double y_m) const noexcept {
+  const std::uint32_t bits = status & limits_.trip_status_bits;
+  if (bits == 0) return {};
+  if (bits & model::kStatusEndStop) return {TripReason::kEndStop, y_m};
+  if (bits & model::kStatusSensorFault) return {TripReason::kBenchSensorFault, 0.0};
+  return {TripReason::kBenchWatchdog, 0.0};
+}
+
 Trip Supervisor::Check(const model::Measurement& m, std::uint32_t gap, bool late,
                        double u_V) noexcept {
   // The loss window: gap - 1 samples lost, then this one received.
@@ -81,11 +89,7 @@ Trip Supervisor::Check(const model::Measurement& m, std::uint32_t gap, bool late
   consecutive_missing_ = 0;
   consecutive_late_ = late ? consecutive_late_ + 1 : 0;
 
-  if (const std::uint32_t bits = m.status & limits_.trip_status_bits) {
-    if (bits & model::kStatusEndStop) return {TripReason::kEndStop, m.y_m};
-    if (bits & model::kStatusSensorFault) return {TripReason::kBenchSensorFault, 0.0};
-    return {TripReason::kBenchWatchdog, 0.0};
-  }
+  if (const Trip status = CheckStatus(m.status, m.y_m)) return status;
   if (!(std::isfinite(m.p_P_Pa) && std::isfinite(m.p_N_Pa) && std::isfinite(m.y_m) &&
         std::isfinite(m.v_m_s) && std::isfinite(m.t_s))) {
     return {TripReason::kNonFiniteSensor, 0.0};

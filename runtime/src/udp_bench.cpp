@@ -105,9 +105,13 @@ bool UdpBench::Drain(BenchSample* out, bool* bad_sensor) noexcept {
     }
     if (has_last_seq_ && !model::SeqNewer(m.seq, last_seq_)) {
       ++counters_.old_seq;
+      late_status_ |= m.measurement.status;
       continue;
     }
-    if (got) ++counters_.old_seq;  // overtaken by a newer one in the same queue
+    if (got) {  // the one kept so far is overtaken by a newer one in the same queue
+      ++counters_.old_seq;
+      late_status_ |= out->measurement.status;
+    }
     has_last_seq_ = true;
     last_seq_ = m.seq;
     out->seq = m.seq;
@@ -135,6 +139,12 @@ WaitStatus UdpBench::Wait(std::int64_t deadline_ns, BenchSample* out) noexcept {
     const int r = ppoll(&p, 1, &timeout, nullptr);
     if (r < 0 && errno != EINTR) return WaitStatus::kClosed;
   }
+}
+
+std::uint32_t UdpBench::TakeLateStatus() noexcept {
+  const std::uint32_t s = late_status_;
+  late_status_ = 0;
+  return s;
 }
 
 bool UdpBench::Send(const model::BenchCommand& command) noexcept {

@@ -75,6 +75,27 @@ TEST(LinkSafety, TheLastCommandIsARepeatedStop) {
   ExpectFreshRepeatedStop(bench);
 }
 
+TEST(LinkSafety, AnEndStopReportedByALateMeasurementStopsTheRun) {
+  test::ScriptedBench bench;
+  bench.late_status_at = 500;
+  bench.late_status = model::kStatusEndStop;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped) << r.StopMessage();
+  EXPECT_EQ(r.trip.reason, TripReason::kEndStop);
+  EXPECT_EQ(r.stats.samples, 501u) << "tripped at the sample that came with it";
+  ExpectFreshRepeatedStop(bench);
+}
+
+TEST(LinkSafety, ALateEndStopCountsEvenWhenNoSampleComesWithIt) {
+  test::ScriptedBench bench;
+  bench.late_status_at = 500;
+  bench.late_status = model::kStatusEndStop;
+  bench.silent_from = 500;  // the late datagram is all that comes
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped) << r.StopMessage();
+  EXPECT_EQ(r.trip.reason, TripReason::kEndStop) << r.StopMessage();
+}
+
 TEST(LinkSafety, TheInProcessBenchHonoursAStopWhateverItsSeq) {
   rig::VirtualRig rig(rig::DefaultRigParams(), {.seed = 1});
   InProcessBench bench(&rig, {.sample_time_s = 0.004});

@@ -41,11 +41,11 @@ class ScriptedBench final : public runtime::Bench {
                                          runtime::BenchSample* out) noexcept override {
     ++waits_;
     if (interrupt != nullptr && waits_ == interrupt_at) interrupt->store(true);
+    if (waits_ == late_status_at) pending_status_ |= late_status;
     if (silent_from >= 0 && waits_ >= silent_from) return runtime::WaitStatus::kTimeout;
     if (waits_ == bad_sensor_at) return runtime::WaitStatus::kBadSensor;
     const runtime::WaitStatus w = inner_.Wait(deadline_ns, out);
     if (w == runtime::WaitStatus::kSample) *out = Outward(*out);
-    if (waits_ == late_status_at) pending_status_ |= late_status;
     return w;
   }
   [[nodiscard]] bool Send(const model::BenchCommand& command) noexcept override {
@@ -53,6 +53,11 @@ class ScriptedBench final : public runtime::Bench {
     model::BenchCommand inward = command;
     inward.seq = Inward(command.seq);
     return inner_.Send(inward);
+  }
+  std::uint32_t TakeLateStatus() noexcept override {
+    const std::uint32_t s = pending_status_;
+    pending_status_ = 0;
+    return s;
   }
   std::int64_t now_ns() const noexcept override { return inner_.now_ns(); }
   runtime::BenchCounters counters() const noexcept override { return inner_.counters(); }

@@ -52,6 +52,9 @@ class Bench {
   [[nodiscard]] virtual WaitStatus Wait(std::int64_t deadline_ns, BenchSample* out) noexcept = 0;
   // Sends one command; false when it could not be sent (counted in send_failed).
   [[nodiscard]] virtual bool Send(const model::BenchCommand& command) noexcept = 0;
+  // The status bits of the measurements dropped as old (late, or overtaken) since the last call,
+  // then cleared: formats.md counts them, so an end stop reported late still stops the run.
+  virtual std::uint32_t TakeLateStatus() noexcept { return 0; }
 
   // The clock the deadlines and arrival times are on: CLOCK_MONOTONIC for a real-time bench,
   // the simulated time for a simulated one.

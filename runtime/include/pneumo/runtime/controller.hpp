@@ -114,6 +114,7 @@ class Controller {
   std::uint32_t seq0_{}, last_seq_{};
   std::uint32_t last_sent_seq_{};   // of the last command sent (0: none yet)
   std::int64_t last_arrival_ns_{};
+  double last_y_m_{};               // of the last sample used (for an end stop reported late)
   std::size_t last_index_{};        // seq - seq_0 of the last sample of the trajectory
   std::size_t timeouts_since_sample_{};
   StopKind stop_{StopKind::kCompleted};

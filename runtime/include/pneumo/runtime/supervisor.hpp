@@ -95,6 +95,9 @@ class Supervisor {
                            double u_V) noexcept;
   // No sample before the deadline: one more missing in a row.
   [[nodiscard]] Trip Missing() noexcept;
+  // Status bits alone (of a measurement that came too late to be used): a trip when they are
+  // among trip_status_bits.
+  [[nodiscard]] Trip CheckStatus(std::uint32_t status, double y_m) const noexcept;
 
   const SafetyLimits& limits() const { return limits_; }
 

@@ -5,7 +5,8 @@
 // learns the controller's address from it), answers the first measurement with u = 0, and
 // estimates the bench's sample time from the first two measurements' t_s.
 // Wait() reads every queued datagram, drops and counts the bad ones (wrong size, magic,
-// non-finite value, old seq) and returns the newest valid one.
+// non-finite value, old seq) and returns the newest valid one; the status bits of the old ones
+// are kept for TakeLateStatus().
 #pragma once
 
 #include <cstdint>
@@ -39,6 +40,7 @@ class UdpBench final : public Bench {
   std::int64_t now_ns() const noexcept override;
   BenchCounters counters() const noexcept override { return counters_; }
   const char* description() const noexcept override { return description_.c_str(); }
+  std::uint32_t TakeLateStatus() noexcept override;
 
  private:
   // Reads what is queued; true when *out got a new sample. Sets *bad_sensor on a non-finite one.
@@ -50,6 +52,7 @@ class UdpBench final : public Bench {
   double sample_time_s_{};
   bool has_last_seq_{};
   std::uint32_t last_seq_{};
+  std::uint32_t late_status_{};  // of the datagrams dropped as old since TakeLateStatus()
   BenchCounters counters_;
 };
 
