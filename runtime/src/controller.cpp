@@ -73,6 +73,9 @@ std::string ValueWithUnit(const Trip& trip) {
     case TripReason::kLinkLoss:
       std::snprintf(buffer, sizeof buffer, " (%.0f missing)", trip.value);
       return buffer;
+    case TripReason::kSeqJump:
+      std::snprintf(buffer, sizeof buffer, " from %u to %u", trip.seq_from, trip.seq_to);
+      return buffer;
     default: return "";
   }
 }
@@ -150,6 +153,19 @@ void Controller::Send(const model::BenchCommand& command) noexcept {
 bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
   const std::int64_t received_ns = SteadyNs();
   const std::uint32_t gap = model::SeqSteps(last_seq_, sample.seq);
+  // Periods since the previous sample arrived, rounded up: how far seq may honestly have moved.
+  const std::int64_t elapsed_periods =
+      (sample.arrival_ns - last_arrival_ns_ + period_ns_ - 1) / period_ns_;
+  if (stats_.samples > 0) {
+    if (const Trip jump = supervisor_.CheckSeqJump(last_seq_, sample.seq, gap, elapsed_periods)) {
+      // Not a sample: no law step, no log record; the stop answers the bench's current seq.
+      *trip = jump;
+      trip_ = jump;
+      stop_ = StopKind::kTripped;
+      Send({.seq = sample.seq, .u_V = 0.0, .flags = model::kCommandStop});
+      return true;
+    }
+  }
   stats_.missed += gap - 1;
   const std::uint32_t index = model::SeqSteps(seq0_, sample.seq);
   const double t_s = static_cast<double>(index) * gains_.controller.sample_time_s;

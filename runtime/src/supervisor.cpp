@@ -38,6 +38,7 @@ const char* Describe(TripReason reason) noexcept {
     case TripReason::kLateSamples: return "measurements late several samples in a row";
     case TripReason::kBenchClosed: return "the bench closed the link";
     case TripReason::kLoggerOverrun: return "the logger fell behind (a sample would be lost)";
+    case TripReason::kSeqJump: return "the measurement seq jumped";
   }
   return "?";
 }
@@ -70,6 +71,17 @@ Trip Supervisor::Missing() noexcept {
   if (consecutive_missing_ >= limits_.max_consecutive_missing)
     return {TripReason::kMissingSamples, static_cast<double>(consecutive_missing_)};
   return {};
+}
+
+Trip Supervisor::CheckSeqJump(std::uint32_t previous_seq, std::uint32_t seq, std::uint32_t gap,
+                              std::int64_t elapsed_periods) const noexcept {
+  if (static_cast<std::int64_t>(gap) <= std::max<std::int64_t>(elapsed_periods, 1) +
+                                             limits_.seq_jump_slack_samples)
+    return {};
+  Trip trip{TripReason::kSeqJump, static_cast<double>(gap)};
+  trip.seq_from = previous_seq;
+  trip.seq_to = seq;
+  return trip;
 }
 
 Trip Supervisor::CheckStatus(std::uint32_t status, double y_m) const noexcept {

@@ -96,6 +96,32 @@ TEST(LinkSafety, ALateEndStopCountsEvenWhenNoSampleComesWithIt) {
   EXPECT_EQ(r.trip.reason, TripReason::kEndStop) << r.StopMessage();
 }
 
+TEST(LinkSafety, ASeqJumpStopsSayingSoWithoutUsingTheSample) {
+  test::ScriptedBench bench;
+  bench.seq_jump_at = 300;  // the 300th Wait returns seq 301 + 100000
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped);
+  EXPECT_EQ(r.trip.reason, TripReason::kSeqJump);
+  EXPECT_THAT(r.StopMessage(),
+              HasSubstr("safety stop at t = 1.196 s: the measurement seq jumped from 300 to 100301"));
+  EXPECT_EQ(r.stats.missed, 0u) << "the jump is not counted as lost samples";
+  EXPECT_EQ(r.stats.samples, 300u);
+  EXPECT_EQ(r.log.size(), 300u);
+  const auto stops = bench.stops();
+  ASSERT_FALSE(stops.empty());
+  EXPECT_EQ(stops.front().seq, 100301u) << "the stop answers the bench's own seq";
+}
+
+TEST(LinkSafety, AWrapOfSeqPastZeroIsOneSample) {
+  test::ScriptedBench bench;
+  bench.first_seq = 0xffffffffu - 500;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.samples, 1141u);
+  EXPECT_EQ(r.stats.missed, 0u);
+  EXPECT_NEAR(r.log.t_s.back(), 4.56, 1e-9);
+}
+
 TEST(LinkSafety, TheInProcessBenchHonoursAStopWhateverItsSeq) {
   rig::VirtualRig rig(rig::DefaultRigParams(), {.seed = 1});
   InProcessBench bench(&rig, {.sample_time_s = 0.004});

@@ -132,5 +132,16 @@ TEST_F(SupervisorTest, RidesThroughLateSamplesButNotARunOfThem) {
   EXPECT_EQ(supervisor_.Check(Next(), 1, true, 1.0).reason, TripReason::kLateSamples);
 }
 
+TEST_F(SupervisorTest, ASeqJumpIsSeqRunningAheadOfTheClock) {
+  EXPECT_FALSE(supervisor_.CheckSeqJump(10, 11, 1, 1));
+  EXPECT_FALSE(supervisor_.CheckSeqJump(10, 11, 1, 0)) << "a sample arriving early";
+  EXPECT_FALSE(supervisor_.CheckSeqJump(10, 23, 13, 13)) << "a host stall: the queue drained";
+  EXPECT_FALSE(supervisor_.CheckSeqJump(10, 19, 9, 1));
+  const Trip jump = supervisor_.CheckSeqJump(10, 100010, 100000, 1);
+  EXPECT_EQ(jump.reason, TripReason::kSeqJump);
+  EXPECT_EQ(jump.seq_from, 10u);
+  EXPECT_EQ(jump.seq_to, 100010u);
+}
+
 }  // namespace
 }  // namespace pneumo::runtime

@@ -17,6 +17,8 @@
 //   - `max_consecutive_missing` samples in a row missing (the bench's own watchdog nulls the
 //     valves after the same count), or more than `max_missing_in_window` of the last
 //     `loss_window_samples` samples missing (a link that is losing too much);
+//   - a seq that runs ahead of the clock (more steps than periods elapsed + seq_jump_slack_samples):
+//     reported as the jump it is, the sample not used;
 //   - `max_consecutive_late` (25, i.e. 100 ms at 4 ms) samples in a row arriving later than
 //     late_tolerance after their expected time: the bench or the host no longer keeps real time.
 // What rides through: one or two missing samples in a row, late samples (fewer than 25 in a row) — the bench keeps the
@@ -46,6 +48,9 @@ struct SafetyLimits {
   int max_missing_in_window{5};
   int max_consecutive_late{25};
   double late_tolerance_fraction{0.5};  // of the sample time
+  // seq may advance by at most the periods elapsed since the previous sample plus this: a larger
+  // jump is a bench (or a link) gone wrong, not lost samples, and is not used as a sample.
+  int seq_jump_slack_samples{8};
   std::uint32_t trip_status_bits{model::kStatusEndStop | model::kStatusSensorFault |
                                  model::kStatusWatchdog};
 };
@@ -72,6 +77,7 @@ enum class TripReason : std::uint8_t {
   kLateSamples,
   kBenchClosed,
   kLoggerOverrun,
+  kSeqJump,
 };
 // A sentence naming the limit, e.g. "pressure below the limit". Static storage.
 const char* Describe(TripReason reason) noexcept;
@@ -79,6 +85,7 @@ const char* Describe(TripReason reason) noexcept;
 struct Trip {
   TripReason reason{TripReason::kNone};
   double value{};  // the offending value (Pa, m, m/s, count), 0 when none
+  std::uint32_t seq_from{}, seq_to{};  // kSeqJump: the last seq used and the one that jumped
   explicit operator bool() const { return reason != TripReason::kNone; }
 };
 
@@ -95,6 +102,10 @@ class Supervisor {
                            double u_V) noexcept;
   // No sample before the deadline: one more missing in a row.
   [[nodiscard]] Trip Missing() noexcept;
+  // A sample `gap` seq steps after the previous one, `elapsed_periods` sample periods after it
+  // arrived: kSeqJump when seq ran ahead of the clock by more than seq_jump_slack_samples.
+  [[nodiscard]] Trip CheckSeqJump(std::uint32_t previous_seq, std::uint32_t seq,
+                                  std::uint32_t gap, std::int64_t elapsed_periods) const noexcept;
   // Status bits alone (of a measurement that came too late to be used): a trip when they are
   // among trip_status_bits.
   [[nodiscard]] Trip CheckStatus(std::uint32_t status, double y_m) const noexcept;
