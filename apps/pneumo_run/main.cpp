@@ -14,8 +14,10 @@
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
+#include "pneumo/model/atomic_file.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/log_io.hpp"
 #include "pneumo/model/trajectory.hpp"
@@ -61,6 +63,14 @@ void AskForRealTime() {
 
 int Run(const Args& args) {
   using namespace pneumo;
+  // Before the bench moves: a log that cannot be written would lose the whole run.
+  if (!args.log_path.empty()) {
+    try {
+      model::CheckWritable(args.log_path);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("--log: ") + e.what() + " (nothing was sent to the bench)");
+    }
+  }
   const model::Gains gains = model::ReadGains(args.gains_path);
   const model::Trajectory trajectory =
       args.trajectory_path.empty() ? model::PaperTrajectory(gains.model.geometry.stroke_m)

@@ -1,6 +1,7 @@
 #include "pneumo/model/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -21,6 +22,25 @@ std::string TemporaryPathFor(const std::string& path) {
 }
 
 }  // namespace
+
+void CheckWritable(const std::string& path) {
+  const auto fail = [&](const std::string& why) {
+    throw std::runtime_error("cannot write '" + path + "': " + why);
+  };
+  if (path.empty()) fail("empty path");
+  const auto slash = path.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0) fail("directory '" + dir + "': " + ErrnoText());
+  if (!S_ISDIR(st.st_mode)) fail("'" + dir + "' is not a directory");
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) fail("it is a directory");
+  // What the real write does first: create the temporary file beside the target.
+  const std::string tmp = TemporaryPathFor(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) fail(ErrnoText());
+  ::close(fd);
+  ::unlink(tmp.c_str());
+}
 
 void WriteFileAtomically(const std::string& path, const std::string& contents) {
   const std::string tmp = TemporaryPathFor(path);

@@ -1,6 +1,10 @@
 // End to end on loopback: `pneumo-rig serve` (the virtual rig, real time, clock master) and
 // `pneumo-run`, as a user runs them, with the fault injection of the serve command.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -198,6 +202,42 @@ TEST(EndToEnd, RefusesAnotherSchema) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.out, HasSubstr("old.json"));
   EXPECT_THAT(r.out, HasSubstr("/schema"));
+}
+
+// A socket where a bench would be: what pneumo-run sent to it, once pneumo-run has exited.
+class Listener {
+ public:
+  Listener() {
+    fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    inet_pton(AF_INET, "127.0.0.1", &addr.sin_addr);
+    bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr);
+    socklen_t length = sizeof addr;
+    getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &length);
+    port_ = ntohs(addr.sin_port);
+  }
+  ~Listener() { close(fd_); }
+  std::string url() const { return "udp://127.0.0.1:" + std::to_string(port_); }
+  bool ReceivedAnything() {
+    std::array<char, 64> buffer{};
+    return recv(fd_, buffer.data(), buffer.size(), 0) >= 0;
+  }
+
+ private:
+  int fd_{-1};
+  int port_{};
+};
+
+TEST(EndToEnd, ALogIntoAMissingDirectoryIsRefusedBeforeAnyCommand) {
+  const auto dir = pneumo::test::TestDir();
+  const std::string log = (dir / "missing" / "run.csv").string();
+  Listener bench;
+  const Output r = RunCommand(kRun + " " + WorkingGains(dir) + " --allow-unverified --bench " +
+                              bench.url() + " --log " + log);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("--log: cannot write '" + log + "'"));
+  EXPECT_FALSE(bench.ReceivedAnything()) << "not even a hello";
 }
 
 TEST(EndToEnd, SimBenchRunsInProcess) {

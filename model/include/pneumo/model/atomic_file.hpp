@@ -9,6 +9,11 @@ namespace pneumo::model {
 // Throws std::runtime_error naming the path when the file cannot be written.
 void WriteFileAtomically(const std::string& path, const std::string& contents);
 
+// Checks, before work whose result would be lost, that WriteFileAtomically(path) can succeed:
+// the directory exists and a file can be created in it (a temporary one, removed at once), and
+// `path` is not a directory. Throws std::runtime_error "cannot write 'PATH': why".
+void CheckWritable(const std::string& path);
+
 // Reads a whole file; throws std::runtime_error naming the path when it cannot be read.
 std::string ReadWholeFile(const std::string& path);
 
