@@ -107,19 +107,29 @@ Controller::Controller(Bench* bench, const model::Gains& gains,
 
 Controller::~Controller() = default;
 
-void Controller::Prepare(const BenchSample& first) {
+void Controller::Prepare() {
   const double Ts = gains_.controller.sample_time_s;
-  run_trajectory_ = WithApproach(trajectory_, first.measurement.y_m, options_);
+  // The longest approach: across the whole stroke (WithApproach's duration), then the hold.
+  const double approach_s =
+      std::max(0.5, 15.0 * gains_.model.geometry.stroke_m / (8.0 * options_.approach_velocity_m_s)) +
+      options_.approach_hold_s;
   const std::size_t n =
-      static_cast<std::size_t>(std::floor(run_trajectory_.duration_s() / Ts + 1e-9)) + 1;
-  last_index_ = n - 1;
-  period_ns_ = std::llround(Ts * 1e9);
-  tolerance_ns_ = std::llround(options_.limits.late_tolerance_fraction * Ts * 1e9);
+      static_cast<std::size_t>(std::floor((trajectory_.duration_s() + approach_s) / Ts + 1e-9)) + 1;
   log_ = std::make_unique<SampleLog>(options_.log_ring_capacity, n + 8);
   jitter_ns_.clear();
   compute_ns_.clear();
   jitter_ns_.reserve(n + 8);
   compute_ns_.reserve(n + 8);
+  (void)trajectory_.At(0.0);  // touch the code and data once before the loop
+  log_->StartDrain();
+}
+
+void Controller::Begin(const BenchSample& first) {
+  const double Ts = gains_.controller.sample_time_s;
+  run_trajectory_ = WithApproach(trajectory_, first.measurement.y_m, options_);
+  last_index_ = static_cast<std::size_t>(std::floor(run_trajectory_.duration_s() / Ts + 1e-9));
+  period_ns_ = std::llround(Ts * 1e9);
+  tolerance_ns_ = std::llround(options_.limits.late_tolerance_fraction * Ts * 1e9);
   law_.Reset();
   supervisor_.Reset();
   first_ = first;
@@ -132,8 +142,6 @@ void Controller::Prepare(const BenchSample& first) {
   stats_ = {};
   stop_ = StopKind::kCompleted;
   trip_ = {};
-  (void)run_trajectory_.At(0.0);  // touch the code and data once before the loop
-  log_->StartDrain();
 }
 
 std::uint32_t Controller::FreshSeq() const noexcept {

@@ -81,8 +81,25 @@ std::string ValidationProblem(const model::Gains& g) {
 
 }  // namespace
 
+void CheckSampleTime(const model::Gains& gains, const std::string& name,
+                     double bench_sample_time_s) {
+  const double Ts = gains.controller.sample_time_s;
+  if (!(std::abs(Ts - bench_sample_time_s) <= kSampleTimeTolerance * Ts)) {
+    Refuse(name, "/controller/sample_time_s: " + Number(Ts) + " s, but the bench samples every " +
+                     Number(std::round(bench_sample_time_s * 1e7) / 1e7) + " s (more than " +
+                     Number(kSampleTimeTolerance * 100) + " % apart)");
+  }
+}
+
 GateResult CheckGains(const model::Gains& gains, const std::string& name,
                       double bench_sample_time_s, const GateOptions& options) {
+  GateResult result = CheckGains(gains, name, options);
+  CheckSampleTime(gains, name, bench_sample_time_s);
+  return result;
+}
+
+GateResult CheckGains(const model::Gains& gains, const std::string& name,
+                      const GateOptions& options) {
   const model::ControllerSettings& c = gains.controller;
   if (c.law != "twisting")
     Refuse(name, "/controller/law: expected \"twisting\", found \"" + c.law + "\"");
@@ -94,10 +111,6 @@ GateResult CheckGains(const model::Gains& gains, const std::string& name,
   if (!(c.alpha_M > c.alpha_m)) {
     Refuse(name, "/controller/alpha_M: the twisting law needs alpha_M > alpha_m, found " +
                      Number(c.alpha_M) + " <= " + Number(c.alpha_m));
-  }
-  if (std::abs(c.sample_time_s - bench_sample_time_s) > 1e-6 * bench_sample_time_s) {
-    Refuse(name, "/controller/sample_time_s: " + Number(c.sample_time_s) +
-                     " s, but the bench samples every " + Number(bench_sample_time_s) + " s");
   }
   RequireFiniteModel(name, gains.model);
 

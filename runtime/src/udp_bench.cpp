@@ -11,6 +11,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <algorithm>
+#include <vector>
 #include <stdexcept>
 
 namespace pneumo::runtime {
@@ -163,41 +165,47 @@ BenchSample UdpBench::Start() {
   const std::int64_t start = MonotonicNs();
   const std::int64_t give_up = start + std::llround(options_.connect_timeout_s * 1e9);
   std::int64_t next_hello = start;
-  BenchSample first{}, second{};
-  bool have_first = false;
+  const int window = std::max(options_.clock_window_samples, 3);
+  std::vector<BenchSample> got;
+  got.reserve(static_cast<std::size_t>(window));
+  // Once the bench sends, a refusal must also stop it (its watchdog only nulls the valves).
+  const auto fail = [&](const std::string& why) {
+    if (!got.empty()) SendStop(this, model::NextSeq(got.back().seq));
+    return std::runtime_error(description_ + ": " + why);
+  };
   for (;;) {
     const std::int64_t now = MonotonicNs();
     if (now >= give_up) {
-      throw std::runtime_error(description_ + ": no measurement from the bench within " +
-                               std::to_string(options_.connect_timeout_s) +
-                               " s (is pneumo-rig serve running on that port?)");
+      throw fail(got.empty() ? "no measurement from the bench within " +
+                                   std::to_string(options_.connect_timeout_s) +
+                                   " s (is pneumo-rig serve running on that port?)"
+                             : "only " + std::to_string(got.size()) + " of " +
+                                   std::to_string(window) + " measurements within " +
+                                   std::to_string(options_.connect_timeout_s) + " s");
     }
-    if (!have_first && now >= next_hello) {
+    if (got.empty() && now >= next_hello) {
       (void)Send({.seq = 0, .u_V = 0.0, .flags = 0});  // hello: the bench learns our address
       next_hello = now + 50'000'000;
     }
     BenchSample s;
-    const WaitStatus w = Wait(std::min(give_up, have_first ? give_up : next_hello), &s);
-    if (w == WaitStatus::kBadSensor)
-      throw std::runtime_error(description_ + ": the bench sends non-finite measurements");
+    const WaitStatus w = Wait(got.empty() ? std::min(give_up, next_hello) : give_up, &s);
+    if (w == WaitStatus::kBadSensor) throw fail("the bench sends non-finite measurements");
     if (w != WaitStatus::kSample) continue;
-    if (!have_first) {
-      first = s;
-      have_first = true;
-      (void)Send({.seq = s.seq, .u_V = 0.0, .flags = 0});
-      continue;
-    }
-    second = s;
-    break;
+    got.push_back(s);
+    if (static_cast<int>(got.size()) == window) break;
+    (void)Send({.seq = s.seq, .u_V = 0.0, .flags = 0});  // valves at null while the clock is judged
   }
-  const double seq_step = static_cast<double>(static_cast<std::uint32_t>(second.seq - first.seq));
-  sample_time_s_ = (second.measurement.t_s - first.measurement.t_s) / seq_step;
-  if (!(sample_time_s_ > 0.0) || !std::isfinite(sample_time_s_)) {
-    throw std::runtime_error(description_ + ": the bench's clock t_s does not increase");
+  // formats.md: the period over a window (median), never from two timestamps; t_s may jitter.
+  std::vector<double> periods;
+  for (std::size_t k = 1; k < got.size(); ++k) {
+    const std::uint32_t steps = model::SeqSteps(got[k - 1].seq, got[k].seq);
+    periods.push_back((got[k].measurement.t_s - got[k - 1].measurement.t_s) / steps);
   }
-  // Rounded to the microsecond: the bench's t_s is k Ts in floating point.
-  sample_time_s_ = std::round(sample_time_s_ * 1e6) / 1e6;
-  return second;
+  std::nth_element(periods.begin(), periods.begin() + periods.size() / 2, periods.end());
+  sample_time_s_ = periods[periods.size() / 2];
+  if (!(sample_time_s_ > 0.0) || !std::isfinite(sample_time_s_))
+    throw fail("the bench's clock t_s does not increase");
+  return got.back();
 }
 
 }  // namespace pneumo::runtime

@@ -113,7 +113,8 @@ TEST(Controller, TheLoopDoesNotAllocate) {
   ControllerOptions options;
   options.limits = DefaultSafetyLimits(test::PaperModel());
   Controller controller(&bench, test::HandTunedGains(), model::PaperTrajectory(), options);
-  controller.Prepare(bench.Start());
+  controller.Prepare();
+  controller.Begin(bench.Start());
   test::ArmAllocationCounter();
   const StopKind stop = controller.RunLoop(nullptr);
   const long allocations = test::DisarmAllocationCounter();

@@ -146,9 +146,10 @@ TEST(EndToEnd, ANonFiniteMeasurementStopsAtThatSample) {
   EXPECT_EQ(s.run.exit_code, 3) << s.run.out;
   EXPECT_THAT(s.run.out, HasSubstr("a non-finite sensor value"));
   EXPECT_THAT(s.run.out, HasSubstr("non-finite 1"));
-  // The handshake used seq 1; the log holds seq 2 ... 299, every sample before the bad one.
-  ASSERT_GT(s.log.size(), 290u);
-  EXPECT_NEAR(s.log.t_s.back(), (299 - 2) * 0.004, 1e-9);
+  // The start judged the clock on seq 1 ... 15 (answered with u = 0); the log holds seq 16 ...
+  // 299, every sample before the bad one.
+  ASSERT_GT(s.log.size(), 280u);
+  EXPECT_NEAR(s.log.t_s.back(), (299 - 16) * 0.004, 1e-9);
 }
 
 TEST(EndToEnd, FrozenSensorsStopWithinThreeSamples) {
@@ -156,8 +157,8 @@ TEST(EndToEnd, FrozenSensorsStopWithinThreeSamples) {
   EXPECT_EQ(s.run.exit_code, 3) << s.run.out;
   EXPECT_THAT(s.run.out, HasSubstr("frozen sensors"));
   // seq 300 and 301 repeat seq 299: tripped at 301, the 2nd frozen sample, which is logged.
-  ASSERT_GT(s.log.size(), 290u);
-  EXPECT_NEAR(s.log.t_s.back(), (301 - 2) * 0.004, 1e-9);
+  ASSERT_GT(s.log.size(), 280u);
+  EXPECT_NEAR(s.log.t_s.back(), (301 - 16) * 0.004, 1e-9);
 }
 
 TEST(EndToEnd, ABenchThatGoesSilentStopsAfterThreeMissingSamples) {
@@ -165,8 +166,8 @@ TEST(EndToEnd, ABenchThatGoesSilentStopsAfterThreeMissingSamples) {
   EXPECT_EQ(s.run.exit_code, 3) << s.run.out;
   EXPECT_THAT(s.run.out, HasSubstr("measurements missing several samples in a row (3 in a row)"));
   EXPECT_THAT(s.server, HasSubstr("went silent after seq 300"));
-  ASSERT_GT(s.log.size(), 290u);
-  EXPECT_NEAR(s.log.t_s.back(), (300 - 2) * 0.004, 1e-9);  // seq 2 ... 300
+  ASSERT_GT(s.log.size(), 280u);
+  EXPECT_NEAR(s.log.t_s.back(), (300 - 16) * 0.004, 1e-9);  // seq 16 ... 300
 }
 
 TEST(EndToEnd, RefusesGainsForAnotherSampleTime) {
@@ -183,16 +184,6 @@ TEST(EndToEnd, RefusesGainsForAnotherSampleTime) {
   EXPECT_THAT(server.Finish(), HasSubstr("stopped by the controller"));
 }
 
-TEST(EndToEnd, RefusesGainsWithoutACertificate) {
-  const auto dir = pneumo::test::TestDir();
-  const std::string path = (dir / "hand.json").string();
-  pneumo::model::WriteGains(path, pneumo::test::HandTunedGains());
-  Server server("");
-  const Output r = RunCommand(kRun + " " + path + " --bench " + server.url());
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.out, HasSubstr("hand.json: /certificate: missing"));
-  EXPECT_THAT(r.out, HasSubstr("--allow-unverified"));
-}
 
 TEST(EndToEnd, RefusesAnotherSchema) {
   const auto dir = pneumo::test::TestDir();
@@ -237,6 +228,18 @@ TEST(EndToEnd, ALogIntoAMissingDirectoryIsRefusedBeforeAnyCommand) {
                               bench.url() + " --log " + log);
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr("--log: cannot write '" + log + "'"));
+  EXPECT_FALSE(bench.ReceivedAnything()) << "not even a hello";
+}
+
+TEST(EndToEnd, RefusesGainsWithoutACertificateBeforeAnyCommand) {
+  const auto dir = pneumo::test::TestDir();
+  const std::string path = (dir / "hand.json").string();
+  pneumo::model::WriteGains(path, pneumo::test::HandTunedGains());
+  Listener bench;
+  const Output r = RunCommand(kRun + " " + path + " --bench " + bench.url());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.out, HasSubstr("hand.json: /certificate: missing"));
+  EXPECT_THAT(r.out, HasSubstr("--allow-unverified"));
   EXPECT_FALSE(bench.ReceivedAnything()) << "not even a hello";
 }
 

@@ -37,6 +37,13 @@ TEST(GainsGate, RefusesAnotherSampleTimeNamingBoth) {
   EXPECT_THAT(what, HasSubstr("the bench samples every 0.005 s"));
 }
 
+TEST(GainsGate, AcceptsABenchPeriodWithinAFewPercent) {
+  EXPECT_EQ(Refusal(test::CertifiedGains(), 0.004 * 1.03), "(accepted)");
+  EXPECT_EQ(Refusal(test::CertifiedGains(), 0.004 * 0.97), "(accepted)");
+  EXPECT_THAT(Refusal(test::CertifiedGains(), 0.004 * 1.08),
+              HasSubstr("the bench samples every 0.00432 s (more than 5 % apart)"));
+}
+
 TEST(GainsGate, RefusesGainsWithoutACertificate) {
   model::Gains g = test::CertifiedGains();
   g.certificate = nullptr;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "pneumo/model/bench_protocol.hpp"
+#include "pneumo/model/errors.hpp"
 #include "pneumo/runtime/session.hpp"
 #include "runtime/runtime_test_support.hpp"
 #include "runtime/scripted_bench.hpp"
@@ -120,6 +121,25 @@ TEST(LinkSafety, AWrapOfSeqPastZeroIsOneSample) {
   EXPECT_EQ(r.stats.samples, 1141u);
   EXPECT_EQ(r.stats.missed, 0u);
   EXPECT_NEAR(r.log.t_s.back(), 4.56, 1e-9);
+}
+
+TEST(SessionStart, TheLoggerRunsBeforeTheBenchIsStarted) {
+  test::ScriptedBench bench;
+  const long threads_before = test::ScriptedBench::ThreadCount();
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(bench.starts, 1);
+  EXPECT_EQ(bench.threads_at_start, threads_before + 1) << "the logger thread was not running";
+}
+
+TEST(SessionStart, RefusedGainsNeverStartTheBench) {
+  test::ScriptedBench bench;
+  SessionOptions options;  // no --allow-unverified: hand-tuned gains are refused
+  EXPECT_THROW((void)RunSession(&bench, test::HandTunedGains(), "hand.json",
+                                model::PaperTrajectory(), options, nullptr),
+               model::FormatError);
+  EXPECT_EQ(bench.starts, 0) << "no hello before the refusal";
+  EXPECT_TRUE(bench.sent.empty());
 }
 
 TEST(LinkSafety, TheInProcessBenchHonoursAStopWhateverItsSeq) {

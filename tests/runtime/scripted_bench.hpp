@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
 #include <vector>
 
 #include "pneumo/model/bench_protocol.hpp"
@@ -32,7 +33,12 @@ class ScriptedBench final : public runtime::Bench {
 
   std::vector<model::BenchCommand> sent;  // reserved: Send() must not allocate in the loop
 
+  int starts = 0;
+  long threads_at_start = -1;  // of this process, when Start() was called
+
   runtime::BenchSample Start() override {
+    ++starts;
+    threads_at_start = ThreadCount();
     sent.reserve(1 << 16);
     return Outward(inner_.Start());
   }
@@ -62,6 +68,12 @@ class ScriptedBench final : public runtime::Bench {
   std::int64_t now_ns() const noexcept override { return inner_.now_ns(); }
   runtime::BenchCounters counters() const noexcept override { return inner_.counters(); }
   const char* description() const noexcept override { return "scripted"; }
+
+  static long ThreadCount() {
+    long n = 0;
+    for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) ++n;
+    return n;
+  }
 
   // The commands with the stop flag, in order.
   std::vector<model::BenchCommand> stops() const {

@@ -11,11 +11,16 @@
 
 #include <future>
 #include <optional>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "pneumo/model/bench_protocol.hpp"
+#include "pneumo/model/errors.hpp"
+#include "pneumo/runtime/gains_gate.hpp"
+#include "pneumo/runtime/session.hpp"
+#include "runtime/runtime_test_support.hpp"
 
 namespace pneumo::runtime {
 namespace {
@@ -96,6 +101,90 @@ TEST(UdpBench, KeepsTheStatusBitsOfAnOvertakenMeasurement) {
   ASSERT_EQ(bench.Wait(Soon(bench), &s), WaitStatus::kSample);
   EXPECT_EQ(s.seq, 8u);
   EXPECT_EQ(bench.TakeLateStatus(), model::kStatusEndStop);
+}
+
+// Plays the bench's side of Start(): hellos until the first measurement, then one measurement
+// per answer, with t_s from `t_of(k)` for the k-th. Returns the commands received.
+std::vector<model::BenchCommand> PlayStart(FakeBench* fake, int window,
+                                           double (*t_of)(int k)) {
+  std::vector<model::BenchCommand> commands;
+  for (int hellos = 0; hellos < 2; ++hellos) {  // the second comes 50 ms after the first
+    const auto c = fake->Receive();
+    if (!c) return commands;
+    commands.push_back(*c);
+  }
+  for (int k = 1; k <= window; ++k) {
+    fake->Send(static_cast<std::uint32_t>(k), t_of(k));
+    if (k == window) break;  // Start returns the last one unanswered
+    for (;;) {  // a third hello may still be queued
+      const auto c = fake->Receive();
+      if (!c) return commands;
+      commands.push_back(*c);
+      if (c->seq != 0) break;
+    }
+  }
+  return commands;
+}
+
+// +-3 % of the period on each timestamp, in no regular pattern.
+double Jittery(int k) {
+  static const double e[] = {0.03, -0.03, 0.01, -0.02, 0.03, 0.0, -0.03, 0.02};
+  return 0.004 * ((k - 1) + e[k % 8]);
+}
+double FiveMs(int k) { return 0.005 * (k - 1); }
+
+TEST(UdpBench, SaysHelloUntilTheFirstMeasurementThenHoldsTheValvesAtNull) {
+  FakeBench fake;
+  UdpBench bench({.host = "127.0.0.1", .port = fake.port(), .clock_window_samples = 16});
+  auto started = std::async(std::launch::async, [&] { return bench.Start(); });
+  const auto commands = PlayStart(&fake, 16, Jittery);
+  const BenchSample last = started.get();
+  ASSERT_GE(commands.size(), 2u + 15u);
+  EXPECT_EQ(commands[0].seq, 0u);
+  EXPECT_EQ(commands[1].seq, 0u) << "hellos are repeated until a measurement comes";
+  std::uint32_t answered = 0;
+  for (const auto& c : commands) {
+    EXPECT_EQ(c.u_V, 0.0);
+    EXPECT_EQ(c.flags, 0u);
+    if (c.seq != 0) {
+      EXPECT_EQ(c.seq, ++answered) << "each measurement answered once, in order";
+    }
+  }
+  EXPECT_EQ(answered, 15u);
+  EXPECT_EQ(last.seq, 16u) << "the last of the window is left for the loop";
+}
+
+TEST(UdpBench, JudgesAJitteryClockByTheMedianPeriod) {
+  FakeBench fake;
+  UdpBench bench({.host = "127.0.0.1", .port = fake.port(), .clock_window_samples = 16});
+  auto started = std::async(std::launch::async, [&] { return bench.Start(); });
+  (void)PlayStart(&fake, 16, Jittery);
+  (void)started.get();
+  EXPECT_NEAR(bench.sample_time_s(), 0.004, 0.004 * 0.02);
+  EXPECT_NO_THROW(CheckSampleTime(test::CertifiedGains(), "gains.json", bench.sample_time_s()));
+}
+
+TEST(UdpBench, ABenchAtAnotherPeriodIsRefusedAndStopped) {
+  FakeBench fake;
+  UdpBench bench({.host = "127.0.0.1", .port = fake.port(), .clock_window_samples = 16});
+  SessionOptions options;
+  options.gate.allow_unverified = true;
+  auto session = std::async(std::launch::async, [&] {
+    return RunSession(&bench, test::HandTunedGains(), "hand.json", model::PaperTrajectory(),
+                      options, nullptr);
+  });
+  (void)PlayStart(&fake, 16, FiveMs);
+  try {
+    (void)session.get();
+    FAIL() << "accepted a 5 ms bench for 4 ms gains";
+  } catch (const model::FormatError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("hand.json: /controller/sample_time_s: 0.004 s, but the "
+                                    "bench samples every 0.005 s"));
+  }
+  const auto stop = fake.Receive();
+  ASSERT_TRUE(stop);
+  EXPECT_EQ(stop->flags, model::kCommandStop);
+  EXPECT_EQ(stop->seq, 16u);
 }
 
 }  // namespace

@@ -79,9 +79,18 @@ class Controller {
   Controller(const Controller&) = delete;
   Controller& operator=(const Controller&) = delete;
 
-  // Before the loop, with the bench's first (unanswered) sample: builds the trajectory to run
-  // (with the approach), reserves every buffer and starts the logger thread.
-  void Prepare(const BenchSample& first);
+  // Before the bench starts: reserves every buffer (for the trajectory and the longest approach
+  // the stroke allows) and starts the logger thread, so that the bench's first sample finds
+  // the controller ready.
+  void Prepare();
+  // With the bench's first (unanswered) sample: the trajectory to run (with the approach) and
+  // the loop's state. Quick: nothing but the approach's few segments is allocated.
+  void Begin(const BenchSample& first);
+  // Both, for a bench that is already running.
+  void Prepare(const BenchSample& first) {
+    Prepare();
+    Begin(first);
+  }
   // The loop, until the trajectory ends, a trip, or *interrupt becomes true (may be null).
   [[nodiscard]] StopKind RunLoop(const std::atomic<bool>* interrupt) noexcept;
   // After the loop: joins the logger and builds the report.

@@ -1,8 +1,8 @@
 // The gate a gains file passes before the loop starts. The reader (model::ReadGains) has already
 // checked the schema and the types; this checks that the gains are fit to drive this bench:
-// finite values, a usable law (0 < alpha_m < alpha_M), the sample time equal to the bench's, the
-// embedded model present, and - unless allow_unverified - a certificate whose `holds` is true
-// and a validation block that passed (`passed` or `pass` true).
+// finite values, a usable law (0 < alpha_m < alpha_M), the embedded model present, and - unless
+// allow_unverified - a certificate whose `holds` is true and a validation block that passed
+// (`passed` or `pass` true); once the bench runs, its period within a few % of the gains'.
 #pragma once
 
 #include <string>
@@ -21,9 +21,20 @@ struct GateResult {
   std::vector<std::string> waived;     // what --allow-unverified let through, one line each
 };
 
-// Throws model::FormatError "NAME: /json/path: what" naming the first field that fails, e.g.
-// "gains.json: /certificate/holds is false" or "gains.json: /controller/sample_time_s: 0.005 s,
-// but the bench samples every 0.004 s".
+// A bench's period (a median over a window of jittery t_s) may differ from the gains' sample
+// time by this fraction.
+inline constexpr double kSampleTimeTolerance = 0.05;
+
+// Everything that needs no bench, so that a refusal comes before the first hello. Throws
+// model::FormatError "NAME: /json/path: what" naming the first field that fails, e.g.
+// "gains.json: /certificate/holds is false".
+GateResult CheckGains(const model::Gains& gains, const std::string& name,
+                      const GateOptions& options);
+// Once the bench has started: "gains.json: /controller/sample_time_s: 0.005 s, but the bench
+// samples every 0.004 s (...)" beyond kSampleTimeTolerance.
+void CheckSampleTime(const model::Gains& gains, const std::string& name,
+                     double bench_sample_time_s);
+// Both.
 GateResult CheckGains(const model::Gains& gains, const std::string& name,
                       double bench_sample_time_s, const GateOptions& options);
 

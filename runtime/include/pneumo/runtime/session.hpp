@@ -1,6 +1,7 @@
-// One run as pneumo-run does it, as a library call: start the bench, gate the gains against it,
-// run the loop, and return the report (its log ready to write). A refused gains file stops the
-// bench (u = 0, stop flag) before the exception leaves.
+// One run as pneumo-run does it, as a library call: gate the gains, prepare the controller and
+// start its logger, and only then start the bench (its first hello); check the bench's period,
+// run the loop, and return the report (its log ready to write). Gains refused before the start
+// never reach the bench; refused after it, the bench is stopped before the exception leaves.
 #pragma once
 
 #include <atomic>

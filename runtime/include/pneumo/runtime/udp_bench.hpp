@@ -1,9 +1,10 @@
 // `pneumo.bench/1` over UDP (formats.md) to `pneumo-rig serve` or a real rig's I/O computer.
 //
 // One non-blocking socket, connected to the bench, waited on with ppoll (nanosecond deadline).
-// Start() sends an empty command (seq 0, u = 0) every 50 ms until the bench answers (the bench
-// learns the controller's address from it), answers the first measurement with u = 0, and
-// estimates the bench's sample time from the first two measurements' t_s.
+// Start() sends a hello (seq 0, u 0, flags 0) every 50 ms until the first measurement (the bench
+// learns the controller's address from it), answers the first clock_window_samples - 1
+// measurements with u = 0, and takes the bench's sample time as the median period of that window
+// (formats.md: t_s may jitter). It returns the last one, not yet answered.
 // Wait() reads every queued datagram, drops and counts the bad ones (wrong size, magic,
 // non-finite value, old seq) and returns the newest valid one; the status bits of the old ones
 // are kept for TakeLateStatus().
@@ -20,6 +21,7 @@ struct UdpBenchOptions {
   std::string host{"127.0.0.1"};  // numeric IPv4
   std::uint16_t port{0};
   double connect_timeout_s{3.0};
+  int clock_window_samples{16};  // measurements judged at start (64 ms at 4 ms), at least 3
 };
 
 // Parses "udp://HOST:PORT"; throws std::invalid_argument naming the text otherwise.
