@@ -122,6 +122,7 @@ int Run(const Args& args) {
               static_cast<unsigned long long>(s.bench.non_finite),
               static_cast<unsigned long long>(s.bench.old_seq),
               static_cast<unsigned long long>(s.bench.send_failed));
+  std::printf("        command lag (seq - 1 - applied_seq): %s\n", s.CommandLagText().c_str());
   std::printf("  tracking (measured y): max |e| %.3f mm (during moves %.3f mm), RMS %.3f mm, "
               "steady state %.1f um\n",
               m.max_error_m * 1e3, m.max_error_moves_m * 1e3, m.rms_error_m * 1e3,

@@ -61,6 +61,7 @@ std::string FormatLog(const RigLog& log) {
   if (!log.v_m_s.empty()) columns.push_back({"v[m/s]", &log.v_m_s});
   if (!log.a_m_s2.empty()) columns.push_back({"a[m/s^2]", &log.a_m_s2});
   if (!log.y_ref_m.empty()) columns.push_back({"y_ref[m]", &log.y_ref_m});
+  for (const auto& [header, values] : log.extra_columns) columns.push_back({header, &values});
   return detail::FormatCsvTable(
       kSchema,
       {{"rig", log.rig},

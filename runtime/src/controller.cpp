@@ -22,6 +22,16 @@ bool Loggable(const model::Measurement& m) {
          std::isfinite(m.v_m_s) && m.p_P_Pa > 0.0 && m.p_N_Pa > 0.0;
 }
 
+Percentiles PercentilesOf(std::vector<std::uint32_t> v) {
+  Percentiles p;
+  if (v.empty()) return p;
+  std::sort(v.begin(), v.end());
+  p.p50 = v[(v.size() - 1) / 2];
+  p.p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(v.size()))) - 1)];
+  p.max = v.back();
+  return p;
+}
+
 Percentiles PercentilesUs(std::vector<std::int64_t> v) {
   Percentiles p;
   if (v.empty()) return p;
@@ -73,6 +83,9 @@ std::string ValueWithUnit(const Trip& trip) {
     case TripReason::kLinkLoss:
       std::snprintf(buffer, sizeof buffer, " (%.0f missing)", trip.value);
       return buffer;
+    case TripReason::kCommandLag:
+      std::snprintf(buffer, sizeof buffer, " (%.0f samples)", trip.value);
+      return buffer;
     case TripReason::kSeqJump:
       std::snprintf(buffer, sizeof buffer, " from %u to %u", trip.seq_from, trip.seq_to);
       return buffer;
@@ -81,6 +94,14 @@ std::string ValueWithUnit(const Trip& trip) {
 }
 
 }  // namespace
+
+std::string LoopStats::CommandLagText() const {
+  if (lag_known == 0) return "unknown (the bench leaves applied_seq 0)";
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "p50 %.0f, max %.0f samples", command_lag.p50,
+                command_lag.max);
+  return buffer;
+}
 
 std::string RunReport::StopMessage() const {
   char buffer[64];
@@ -118,8 +139,10 @@ void Controller::Prepare() {
   log_ = std::make_unique<SampleLog>(options_.log_ring_capacity, n + 8);
   jitter_ns_.clear();
   compute_ns_.clear();
+  lag_.clear();
   jitter_ns_.reserve(n + 8);
   compute_ns_.reserve(n + 8);
+  lag_.reserve(n + 8);
   (void)trajectory_.At(0.0);  // touch the code and data once before the loop
   log_->StartDrain();
 }
@@ -136,6 +159,7 @@ void Controller::Begin(const BenchSample& first) {
   seq0_ = first.seq;
   last_seq_ = first.seq == 1 ? 0u : first.seq - 1;  // the first sample has gap 1
   last_sent_seq_ = 0;
+  stop_sent_ = false;
   offset_ns_ = first.arrival_ns;
   last_arrival_ns_ = first.arrival_ns;
   timeouts_since_sample_ = 0;
@@ -151,7 +175,12 @@ std::uint32_t Controller::FreshSeq() const noexcept {
 
 void Controller::Send(const model::BenchCommand& command) noexcept {
   if (command.flags & model::kCommandStop) {
-    SendStop(bench_, command.seq);
+    // The counters as of the first stop: a bench that ends at once makes the repeats fail
+    // (ICMP port unreachable), which is no failure of the run.
+    (void)bench_->Send(command);
+    stats_.bench = bench_->counters();
+    stop_sent_ = true;
+    for (int i = 1; i < kStopRepeats; ++i) (void)bench_->Send(command);
   } else {
     (void)bench_->Send(command);
   }
@@ -195,22 +224,32 @@ bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
   const model::ReferencePoint ref = run_trajectory_.At(t_s);
   const model::LawOutput out = law_.Step(m, ref);
   *trip = supervisor_.Check(m, gap, late, out.u_V);
-  const bool end = index >= last_index_;
-  bool stop = *trip || end;
-  // The record goes to the logger before the command leaves: when the ring is full the command
-  // becomes the stop, answering this (fresh) sample, rather than a stop after it.
-  if (Loggable(m)) {
-    const LogRecord record{t_s, stop ? 0.0 : out.u_V, m.p_P_Pa, m.p_N_Pa, m.y_m, m.v_m_s, ref.y_m};
-    if (!log_->Push(record) && !stop) {
-      *trip = {TripReason::kLoggerOverrun, 0.0};
-      stop = true;
-    }
+  // formats.md's latency: with no delay, measurement n reports the command of n - 1 applied.
+  const bool lag_known = sample.applied_seq != 0 && model::SeqNewer(sample.seq, sample.applied_seq);
+  const std::uint32_t lag = lag_known ? model::SeqSteps(sample.applied_seq, sample.seq) - 1 : 0u;
+  if (lag_known) {
+    ++stats_.lag_known;
+    if (lag_.size() < lag_.capacity()) lag_.push_back(lag);
+    if (!*trip) *trip = supervisor_.CheckLag(lag);
   }
+  const bool end = index >= last_index_;
+  const bool stop = *trip || end;
   const model::BenchCommand command{.seq = sample.seq,
                                     .u_V = stop ? 0.0 : out.u_V,
                                     .flags = stop ? model::kCommandStop : 0u};
   Send(command);
+  const std::int64_t latency_ns = bench_->now_ns() - sample.arrival_ns;
   if (compute_ns_.size() < compute_ns_.capacity()) compute_ns_.push_back(SteadyNs() - received_ns);
+
+  if (Loggable(m)) {
+    const LogRecord record{t_s, command.u_V, m.p_P_Pa, m.p_N_Pa, m.y_m, m.v_m_s, ref.y_m,
+                           lag_known ? static_cast<double>(lag) : -1.0,
+                           static_cast<double>(latency_ns) * 1e-3};
+    if (!log_->Push(record) && !stop) {
+      *trip = {TripReason::kLoggerOverrun, 0.0};
+      Send({.seq = FreshSeq(), .u_V = 0.0, .flags = model::kCommandStop});
+    }
+  }
   ++stats_.samples;
   stop_time_s_ = t_s;
 
@@ -277,7 +316,7 @@ StopKind Controller::RunLoop(const std::atomic<bool>* interrupt) noexcept {
       break;
     }
   }
-  stats_.bench = bench_->counters();
+  if (!stop_sent_) stats_.bench = bench_->counters();
   return stop_;
 }
 
@@ -289,6 +328,7 @@ RunReport Controller::Finish() {
   report.stats = stats_;
   report.stats.jitter_us = PercentilesUs(jitter_ns_);
   report.stats.compute_us = PercentilesUs(compute_ns_);
+  report.stats.command_lag = PercentilesOf(lag_);
   report.log = log_ ? log_->Finish() : model::RigLog{};
   model::RigLog& log = report.log;
   const model::Model& m = gains_.model;
@@ -306,10 +346,14 @@ RunReport Controller::Finish() {
   log.metadata.emplace_back("controller", controller);
   if (!options_.gains_name.empty()) log.metadata.emplace_back("gains", options_.gains_name);
   if (options_.unverified) log.metadata.emplace_back("unverified", "true");
+  log.metadata.emplace_back("columns",
+                            "command_lag = seq - 1 - applied_seq (-1: unknown), latency = "
+                            "measurement arrival to command sent");
   log.metadata.emplace_back("stop", report.StopMessage());
   log.metadata.emplace_back("samples_missed", std::to_string(stats_.missed));
   log.metadata.emplace_back("samples_late", std::to_string(stats_.late));
   log.metadata.emplace_back("datagrams_dropped", std::to_string(stats_.bench.dropped()));
+  log.metadata.emplace_back("command_lag", report.stats.CommandLagText());
   report.metrics = ComputeTrackingMetrics(run_trajectory_, log.t_s, log.y_m, log.y_ref_m);
   return report;
 }

@@ -11,9 +11,10 @@ namespace pneumo::runtime {
 SampleLog::SampleLog(std::size_t ring_capacity, std::size_t expected_records)
     : ring_(std::bit_ceil(std::max<std::size_t>(ring_capacity, 2))), mask_(ring_.size() - 1) {
   for (auto* column : {&log_.t_s, &log_.u_V, &log_.p_P_Pa, &log_.p_N_Pa, &log_.y_m, &log_.v_m_s,
-                       &log_.y_ref_m}) {
+                       &log_.y_ref_m, &lag_, &latency_}) {
     column->reserve(expected_records);
   }
+
 }
 
 SampleLog::~SampleLog() {
@@ -45,6 +46,8 @@ void SampleLog::DrainOnce() {
     log_.y_m.push_back(r.y_m);
     log_.v_m_s.push_back(r.v_m_s);
     log_.y_ref_m.push_back(r.y_ref_m);
+    lag_.push_back(r.command_lag_samples);
+    latency_.push_back(r.latency_us);
   }
   tail_.store(tail, std::memory_order_release);
 }
@@ -63,6 +66,8 @@ model::RigLog SampleLog::Finish() {
   stop_.store(true, std::memory_order_release);
   if (thread_.joinable()) thread_.join();
   DrainOnce();  // whatever the loop pushed after the thread's last pass
+  log_.extra_columns.push_back({"command_lag[samples]", std::move(lag_)});
+  log_.extra_columns.push_back({"latency[us]", std::move(latency_)});
   return std::move(log_);
 }
 

@@ -39,6 +39,8 @@ const char* Describe(TripReason reason) noexcept {
     case TripReason::kBenchClosed: return "the bench closed the link";
     case TripReason::kLoggerOverrun: return "the logger fell behind (a sample would be lost)";
     case TripReason::kSeqJump: return "the measurement seq jumped";
+    case TripReason::kCommandLag:
+      return "commands take effect too late (lag n - 1 - applied_seq above the budget)";
   }
   return "?";
 }
@@ -82,6 +84,11 @@ Trip Supervisor::CheckSeqJump(std::uint32_t previous_seq, std::uint32_t seq, std
   trip.seq_from = previous_seq;
   trip.seq_to = seq;
   return trip;
+}
+
+Trip Supervisor::CheckLag(std::uint32_t lag_samples) const noexcept {
+  if (static_cast<std::int64_t>(lag_samples) <= limits_.max_command_lag_samples) return {};
+  return {TripReason::kCommandLag, static_cast<double>(lag_samples)};
 }
 
 Trip Supervisor::CheckStatus(std::uint32_t status, double y_m) const noexcept {

@@ -123,6 +123,48 @@ TEST(LinkSafety, AWrapOfSeqPastZeroIsOneSample) {
   EXPECT_NEAR(r.log.t_s.back(), 4.56, 1e-9);
 }
 
+TEST(CommandLag, IsReportedAndLoggedPerSample) {
+  test::ScriptedBench bench;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.lag_known, r.stats.samples - 1) << "all but the first sample";
+  EXPECT_EQ(r.stats.CommandLagText(), "p50 0, max 0 samples");
+  ASSERT_EQ(r.log.extra_columns.size(), 2u);
+  EXPECT_EQ(r.log.extra_columns[0].first, "command_lag[samples]");
+  ASSERT_EQ(r.log.extra_columns[0].second.size(), r.log.size());
+  EXPECT_EQ(r.log.extra_columns[0].second.front(), -1.0) << "the first sample: nothing applied";
+  EXPECT_EQ(r.log.extra_columns[0].second.back(), 0.0);
+  EXPECT_EQ(r.log.extra_columns[1].first, "latency[us]");
+}
+
+TEST(CommandLag, AConstantLagWithinTheBudgetIsReported) {
+  test::ScriptedBench bench;
+  bench.extra_lag = 1;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.CommandLagText(), "p50 1, max 1 samples");
+}
+
+TEST(CommandLag, BeyondTheBudgetStops) {
+  test::ScriptedBench bench;
+  bench.extra_lag = 3;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped);
+  EXPECT_EQ(r.trip.reason, TripReason::kCommandLag);
+  EXPECT_THAT(r.StopMessage(), HasSubstr("commands take effect too late"));
+  EXPECT_THAT(r.StopMessage(), HasSubstr("(3 samples)"));
+  ExpectFreshRepeatedStop(bench);
+}
+
+TEST(CommandLag, IsUnknownWhenTheBenchLeavesAppliedSeqZero) {
+  test::ScriptedBench bench;
+  bench.reports_applied = false;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.lag_known, 0u);
+  EXPECT_EQ(r.stats.CommandLagText(), "unknown (the bench leaves applied_seq 0)");
+}
+
 TEST(SessionStart, TheLoggerRunsBeforeTheBenchIsStarted) {
   test::ScriptedBench bench;
   const long threads_before = test::ScriptedBench::ThreadCount();

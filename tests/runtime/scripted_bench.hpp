@@ -25,6 +25,8 @@ class ScriptedBench final : public runtime::Bench {
   std::uint32_t late_status = 0;
   std::uint32_t first_seq = 1;  // the in-process rig's seq 1 is sent as this (to test the wrap)
   long interrupt_at = -1;       // sets *interrupt at that Wait()
+  bool reports_applied = true;  // false: applied_seq left 0, as an older bench does
+  std::uint32_t extra_lag = 0;  // applied_seq reported this many samples behind the truth
   std::atomic<bool>* interrupt = nullptr;
 
   explicit ScriptedBench(double initial_position_m = -0.125)
@@ -103,7 +105,9 @@ class ScriptedBench final : public runtime::Bench {
   }
   runtime::BenchSample Outward(runtime::BenchSample s) const {
     s.seq = Add(s.seq, Offset());
+    if (s.applied_seq > extra_lag) s.applied_seq -= extra_lag;
     if (s.applied_seq != 0) s.applied_seq = Add(s.applied_seq, Offset());
+    if (!reports_applied) s.applied_seq = 0;
     return s;
   }
   std::uint32_t Inward(std::uint32_t seq) const {

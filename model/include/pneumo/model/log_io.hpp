@@ -21,6 +21,9 @@ struct RigLog {
   std::vector<double> t_s, u_V, p_P_Pa, p_N_Pa, y_m;
   // Optional columns: empty when the file has none.
   std::vector<double> v_m_s, a_m_s2, y_ref_m;
+  // Written after the known columns, "name[unit]" and one value per row; not read back (the
+  // reader ignores columns it does not know).
+  std::vector<std::pair<std::string, std::vector<double>>> extra_columns;
 
   std::size_t size() const { return t_s.size(); }
 };

@@ -54,7 +54,11 @@ struct LoopStats {
   std::size_t timeouts{};      // periods that passed without a sample
   Percentiles jitter_us;       // |arrival interval - Ts| between consecutive samples
   Percentiles compute_us;      // sample received -> command sent
+  std::size_t lag_known{};     // samples whose applied_seq said which command was applied
+  Percentiles command_lag;     // n - 1 - applied_seq over those, in samples
   BenchCounters bench;
+  // "p50 0, max 1 samples", or "unknown (...)" when the bench leaves applied_seq 0.
+  std::string CommandLagText() const;
 };
 
 struct RunReport {
@@ -122,6 +126,7 @@ class Controller {
   std::int64_t offset_ns_{};        // min over samples of arrival - (seq - seq_0) Ts
   std::uint32_t seq0_{}, last_seq_{};
   std::uint32_t last_sent_seq_{};   // of the last command sent (0: none yet)
+  bool stop_sent_{};
   std::int64_t last_arrival_ns_{};
   double last_y_m_{};               // of the last sample used (for an end stop reported late)
   std::size_t last_index_{};        // seq - seq_0 of the last sample of the trajectory
@@ -131,6 +136,7 @@ class Controller {
   double stop_time_s_{};
   LoopStats stats_;
   std::vector<std::int64_t> jitter_ns_, compute_ns_;  // reserved in Prepare
+  std::vector<std::uint32_t> lag_;
   bool logger_overrun_{};
 };
 

@@ -22,6 +22,8 @@ struct LogRecord {
   double y_m{};
   double v_m_s{};
   double y_ref_m{};
+  double command_lag_samples{};  // n - 1 - applied_seq; -1 when the bench does not say
+  double latency_us{};           // measurement arrival -> command sent, on the bench's clock
 };
 
 class SampleLog {
@@ -36,7 +38,8 @@ class SampleLog {
   void StartDrain();  // starts the drain thread
   // Loop side: false when the ring is full (the record is lost; the caller trips).
   [[nodiscard]] bool Push(const LogRecord& record) noexcept;
-  // Stops the drain thread after a final drain; returns the columns (metadata left empty).
+  // Stops the drain thread after a final drain; returns the columns (metadata left empty), the
+  // lag and latency as extra columns "command_lag[samples]" and "latency[us]".
   model::RigLog Finish();
 
   std::size_t drained() const { return log_.t_s.size(); }
@@ -52,6 +55,7 @@ class SampleLog {
   std::atomic<bool> stop_{false};
   std::thread thread_;
   model::RigLog log_;
+  std::vector<double> lag_, latency_;
 };
 
 }  // namespace pneumo::runtime

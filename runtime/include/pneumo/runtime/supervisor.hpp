@@ -19,6 +19,7 @@
 //     `loss_window_samples` samples missing (a link that is losing too much);
 //   - a seq that runs ahead of the clock (more steps than periods elapsed + seq_jump_slack_samples):
 //     reported as the jump it is, the sample not used;
+//   - a command lag n - 1 - applied_seq above max_command_lag_samples (when the bench fills it);
 //   - `max_consecutive_late` (25, i.e. 100 ms at 4 ms) samples in a row arriving later than
 //     late_tolerance after their expected time: the bench or the host no longer keeps real time.
 // What rides through: one or two missing samples in a row, late samples (fewer than 25 in a row) — the bench keeps the
@@ -51,6 +52,8 @@ struct SafetyLimits {
   // seq may advance by at most the periods elapsed since the previous sample plus this: a larger
   // jump is a bench (or a link) gone wrong, not lost samples, and is not used as a sample.
   int seq_jump_slack_samples{8};
+  // formats.md's lag n - 1 - applied_seq beyond this: commands take effect too late to control.
+  int max_command_lag_samples{2};
   std::uint32_t trip_status_bits{model::kStatusEndStop | model::kStatusSensorFault |
                                  model::kStatusWatchdog};
 };
@@ -78,6 +81,7 @@ enum class TripReason : std::uint8_t {
   kBenchClosed,
   kLoggerOverrun,
   kSeqJump,
+  kCommandLag,
 };
 // A sentence naming the limit, e.g. "pressure below the limit". Static storage.
 const char* Describe(TripReason reason) noexcept;
@@ -106,6 +110,8 @@ class Supervisor {
   // arrived: kSeqJump when seq ran ahead of the clock by more than seq_jump_slack_samples.
   [[nodiscard]] Trip CheckSeqJump(std::uint32_t previous_seq, std::uint32_t seq,
                                   std::uint32_t gap, std::int64_t elapsed_periods) const noexcept;
+  // The lag of the command applied (n - 1 - applied_seq, known): kCommandLag beyond the budget.
+  [[nodiscard]] Trip CheckLag(std::uint32_t lag_samples) const noexcept;
   // Status bits alone (of a measurement that came too late to be used): a trip when they are
   // among trip_status_bits.
   [[nodiscard]] Trip CheckStatus(std::uint32_t status, double y_m) const noexcept;
