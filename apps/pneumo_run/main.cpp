@@ -14,6 +14,7 @@
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +26,7 @@
 #include "pneumo/rig/virtual_rig.hpp"
 #include "pneumo/runtime/in_process_bench.hpp"
 #include "pneumo/runtime/session.hpp"
+#include "pneumo/runtime/trajectory_choice.hpp"
 #include "pneumo/runtime/udp_bench.hpp"
 
 namespace {
@@ -42,6 +44,7 @@ struct Args {
   bool rt{false};
   bool sim_real_time{false};
   bool allow_unverified{false};
+  bool allow_other_trajectory{false};
 };
 
 void AskForRealTime() {
@@ -72,9 +75,24 @@ int Run(const Args& args) {
     }
   }
   const model::Gains gains = model::ReadGains(args.gains_path);
-  const model::Trajectory trajectory =
-      args.trajectory_path.empty() ? model::PaperTrajectory(gains.model.geometry.stroke_m)
-                                   : model::ReadTrajectory(args.trajectory_path);
+  std::optional<model::Trajectory> given;
+  if (!args.trajectory_path.empty()) given = model::ReadTrajectory(args.trajectory_path);
+  const runtime::TrajectoryChoice choice = runtime::ChooseTrajectory(
+      gains, args.gains_path, given, args.trajectory_path, args.allow_other_trajectory);
+  const model::Trajectory& trajectory = choice.trajectory;
+  std::string trajectory_note;
+  if (choice.source == "validated") {
+    trajectory_note = "the one the gains were validated on (" + args.gains_path +
+                      " /validation/trajectory)";
+  } else if (choice.source == "other") {
+    trajectory_note = args.trajectory_path +
+                      ", not the one the gains were validated on (--allow-other-trajectory)";
+  } else if (choice.source == "given") {
+    trajectory_note = args.trajectory_path;
+  } else {
+    trajectory_note = "the paper's (the gains name none)";
+  }
+  std::printf("pneumo-run: trajectory: %s\n", trajectory_note.c_str());
 
   std::unique_ptr<rig::VirtualRig> plant;
   std::unique_ptr<runtime::Bench> bench;
@@ -97,6 +115,7 @@ int Run(const Args& args) {
 
   runtime::SessionOptions options;
   options.gate.allow_unverified = args.allow_unverified;
+  options.controller.metadata.emplace_back("trajectory", trajectory_note);
   const runtime::RunReport r = runtime::RunSession(bench.get(), gains, args.gains_path,
                                                    trajectory, options, &g_interrupted);
   for (const std::string& w : r.waived)
@@ -164,8 +183,12 @@ int main(int argc, char** argv) {
                  "in this process)")
       ->required();
   app.add_option("--trajectory", args.trajectory_path,
-                 "Reference (pneumo.trajectory/1; default: the paper's)")
+                 "Reference (pneumo.trajectory/1; default: the one the gains were validated on, "
+                 "else the paper's)")
       ->check(CLI::ExistingFile);
+  app.add_flag("--allow-other-trajectory", args.allow_other_trajectory,
+               "Run a --trajectory that differs from the gains' validated one (the validation "
+               "does not cover it); written in the log");
   app.add_option("--log", args.log_path, "Write the run here (pneumo.log/1 CSV)");
   app.add_option("--rig", args.rig_path, "--bench sim: rig parameters (pneumo.rig/1)")
       ->check(CLI::ExistingFile);

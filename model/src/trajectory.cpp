@@ -55,6 +55,19 @@ ReferencePoint Trajectory::At(double t_s) const {
   return r;
 }
 
+bool SameSegments(const Trajectory& a, const Trajectory& b, double tolerance) {
+  const auto close = [&](double x, double y) { return std::abs(x - y) <= tolerance; };
+  if (!close(a.initial_position_m(), b.initial_position_m())) return false;
+  if (a.segments().size() != b.segments().size()) return false;
+  for (std::size_t i = 0; i < a.segments().size(); ++i) {
+    const Segment& s = a.segments()[i];
+    const Segment& t = b.segments()[i];
+    if (s.kind != t.kind || !close(s.duration_s, t.duration_s)) return false;
+    if (s.kind == Segment::Kind::kMove && !close(s.to_m, t.to_m)) return false;
+  }
+  return true;
+}
+
 Trajectory PaperTrajectory(double stroke_m, double peak_velocity_m_s, double hold_s) {
   const double amplitude = 0.5 * stroke_m;                          // 50 % of the stroke
   const double move_s = 15.0 * amplitude / (8.0 * peak_velocity_m_s);  // quintic peak 15D/(8T)

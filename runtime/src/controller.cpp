@@ -346,6 +346,7 @@ RunReport Controller::Finish() {
   log.metadata.emplace_back("controller", controller);
   if (!options_.gains_name.empty()) log.metadata.emplace_back("gains", options_.gains_name);
   if (options_.unverified) log.metadata.emplace_back("unverified", "true");
+  for (const auto& line : options_.metadata) log.metadata.push_back(line);
   log.metadata.emplace_back("columns",
                             "command_lag = seq - 1 - applied_seq (-1: unknown), latency = "
                             "measurement arrival to command sent");

@@ -58,5 +58,28 @@ TEST(Trajectory, RejectsNonPositiveDurations) {
   EXPECT_THROW(Trajectory(NAN, {{K::kHold, 1.0, 0.0}}), std::invalid_argument);
 }
 
+TEST(Trajectory, SameSegmentsComparesTheReferenceNotItsSpelling) {
+  const Trajectory paper = PaperTrajectory();
+  EXPECT_TRUE(SameSegments(paper, PaperTrajectory()));
+  std::vector<Segment> segments = paper.segments();
+  segments[1].duration_s += 1e-9;  // a file's rounding
+  EXPECT_TRUE(SameSegments(paper, Trajectory(paper.initial_position_m(), segments)));
+  segments[0].to_m = 7.0;  // a hold's target is not used
+  EXPECT_TRUE(SameSegments(paper, Trajectory(paper.initial_position_m(), segments)));
+
+  std::vector<Segment> slower = paper.segments();
+  slower[1].duration_s *= 1.1;
+  EXPECT_FALSE(SameSegments(paper, Trajectory(paper.initial_position_m(), slower)));
+  std::vector<Segment> further = paper.segments();
+  further[1].to_m += 0.01;
+  EXPECT_FALSE(SameSegments(paper, Trajectory(paper.initial_position_m(), further)));
+  EXPECT_FALSE(SameSegments(paper, Trajectory(paper.initial_position_m() + 0.01, paper.segments())));
+  std::vector<Segment> longer = paper.segments();
+  longer.push_back({Segment::Kind::kHold, 1.0, 0.0});
+  EXPECT_FALSE(SameSegments(paper, Trajectory(paper.initial_position_m(), longer)));
+  EXPECT_TRUE(SameSegments(paper, Trajectory(paper.initial_position_m(), slower), 1.0))
+      << "the tolerance is the caller's";
+}
+
 }  // namespace
 }  // namespace pneumo::model

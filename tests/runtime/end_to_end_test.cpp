@@ -243,6 +243,36 @@ TEST(EndToEnd, RefusesGainsWithoutACertificateBeforeAnyCommand) {
   EXPECT_FALSE(bench.ReceivedAnything()) << "not even a hello";
 }
 
+TEST(EndToEnd, RunsTheValidatedTrajectoryAndRefusesAnother) {
+  const auto dir = pneumo::test::TestDir();
+  pneumo::model::Gains g = pneumo::test::HandTunedGains();
+  const std::string gentle = PNEUMO_SOURCE_DIR "/data/trajectory_gentle.json";
+  g.validation = {{"passed", true},
+                  {"trajectory", pneumo::model::ToJson(pneumo::model::ReadTrajectory(gentle))}};
+  const std::string gains = (dir / "gains.json").string();
+  pneumo::model::WriteGains(gains, g);
+  const std::string paper = PNEUMO_SOURCE_DIR "/data/trajectory_paper.json";
+  const std::string log = (dir / "run.csv").string();
+
+  const Output refused = RunCommand(kRun + " " + gains + " --allow-unverified --bench sim " +
+                                    "--trajectory " + paper);
+  EXPECT_EQ(refused.exit_code, 2) << refused.out;
+  EXPECT_THAT(refused.out, HasSubstr("were validated on another trajectory"));
+
+  const Output validated =
+      RunCommand(kRun + " " + gains + " --allow-unverified --bench sim --log " + log);
+  ASSERT_EQ(validated.exit_code, 0) << validated.out;
+  EXPECT_THAT(validated.out, HasSubstr("trajectory: the one the gains were validated on"));
+  const auto ran = pneumo::model::ReadLog(log);
+  EXPECT_EQ(ran.size(), 1751u) << "7 s of the gentle trajectory, not the paper's 4.56 s";
+
+  const Output other = RunCommand(kRun + " " + gains + " --allow-unverified --bench sim " +
+                                  "--trajectory " + paper + " --allow-other-trajectory --log " + log);
+  ASSERT_EQ(other.exit_code, 0) << other.out;
+  EXPECT_EQ(Metadata(pneumo::model::ReadLog(log), "trajectory"),
+            paper + ", not the one the gains were validated on (--allow-other-trajectory)");
+}
+
 TEST(EndToEnd, SimBenchRunsInProcess) {
   const auto dir = pneumo::test::TestDir();
   const Output r = RunCommand(kRun + " " + WorkingGains(dir) + " --allow-unverified --bench sim --log " +

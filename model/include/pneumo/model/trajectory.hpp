@@ -47,6 +47,11 @@ class Trajectory {
   std::vector<double> start_m_;
 };
 
+// True when `a` and `b` are the same reference: the same initial position, and segment by
+// segment the same kind, duration and (for a move) target, each within `tolerance` (seconds or
+// metres). How a file spelled them does not matter; a hold's unused target is ignored.
+bool SameSegments(const Trajectory& a, const Trajectory& b, double tolerance = 1e-6);
+
 // The paper's section II-E: 50 % of the stroke about the centre at a peak of 0.6 m/s,
 // -stroke/4 -> +stroke/4 and back, with holds of `hold_s` before, between and after.
 Trajectory PaperTrajectory(double stroke_m = 0.5, double peak_velocity_m_s = 0.6,

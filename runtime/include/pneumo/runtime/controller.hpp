@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pneumo/model/gains.hpp"
@@ -39,6 +40,7 @@ struct ControllerOptions {
   std::size_t log_ring_capacity{4096};  // samples between two drains of the logger thread
   bool unverified{false};            // written in the log metadata as "unverified: true"
   std::string gains_name;            // written in the log metadata when not empty
+  std::vector<std::pair<std::string, std::string>> metadata;  // more log metadata lines
 };
 
 enum class StopKind { kCompleted, kTripped, kInterrupted };
