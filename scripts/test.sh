@@ -4,11 +4,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # Every test once, in parallel, except the real-time loopback tests (label realtime): those run
-# alone afterwards, and one whose 4 ms deadlines were missed because the host did not schedule it
-# in time may be rerun up to twice. A test that fails three times fails the suite.
+# alone afterwards. They are smoke tests whose assertions hold even when the host misses a
+# deadline; the faults' exact outcomes are tested in simulated time.
 run_ctest() {
   ctest --test-dir "$1" --output-on-failure -j"$(nproc)" -LE realtime
-  ctest --test-dir "$1" --output-on-failure -L realtime --repeat until-pass:3
+  ctest --test-dir "$1" --output-on-failure -L realtime
 }
 bash scripts/install-deps.sh
 echo "== Release build and tests"

@@ -12,6 +12,7 @@
 
 #include <future>
 #include <optional>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -42,6 +43,20 @@ class Peer {
     model::CommandDatagram d;
     model::EncodeCommand(c, &d);
     (void)send(fd_, d.data(), d.size(), 0);
+  }
+  // The next measurement that decodes (a non-finite one ends it: its seq in *non_finite_seq),
+  // or nothing within 5 s (the server ended).
+  std::optional<model::BenchMeasurement> ReceiveRaw(int* non_finite_seq) {
+    pollfd p{fd_, POLLIN, 0};
+    if (poll(&p, 1, 5000) <= 0) return std::nullopt;
+    model::MeasurementDatagram d;
+    if (recv(fd_, d.data(), d.size(), 0) != static_cast<ssize_t>(d.size())) return std::nullopt;
+    model::BenchMeasurement m;
+    const model::DecodeStatus status = model::DecodeMeasurement(d, &m);
+    if (status == model::DecodeStatus::kNonFinite && non_finite_seq != nullptr)
+      *non_finite_seq = static_cast<int>(d[4] | d[5] << 8 | d[6] << 16 | d[7] << 24);
+    if (status != model::DecodeStatus::kOk) return std::nullopt;
+    return m;
   }
   // The next measurement, or nothing within 5 s (the server ended).
   std::optional<model::BenchMeasurement> Receive() {
@@ -118,6 +133,60 @@ TEST(BenchServer, ReportsTheAppliedCommandAndWrapsSeqPastZero) {
     EXPECT_LE(model::SeqSteps(got[k].applied_seq, got[k].seq), 3u);
     EXPECT_GE(model::SeqSteps(got[k].applied_seq, got[k].seq), 1u);
   }
+}
+
+// The fault injection, in lockstep with a test socket: what each sample carries from seq N on.
+std::vector<model::BenchMeasurement> PlayLockstep(BenchServer* server, int samples,
+                                                  int* non_finite_at = nullptr) {
+  Peer peer(server->port());
+  peer.Send({.seq = 0});
+  std::vector<model::BenchMeasurement> got;
+  for (int i = 0; i < samples; ++i) {
+    const auto m = peer.ReceiveRaw(non_finite_at);
+    if (!m) break;
+    got.push_back(*m);
+    peer.Send({.seq = m->seq, .u_V = 0.0});
+  }
+  peer.Send({.seq = got.empty() ? 0u : got.back().seq, .flags = model::kCommandStop});
+  return got;
+}
+
+TEST(BenchServer, NanAfterSendsANonFiniteMeasurementFromThatSeq) {
+  BenchServerOptions o = Options();
+  o.faults.nan_after = 5;
+  BenchServer server(DefaultRigParams(), o);
+  auto session = std::async(std::launch::async, [&] { return server.Run(nullptr); });
+  int non_finite_at = 0;
+  const auto got = PlayLockstep(&server, 10, &non_finite_at);
+  (void)session.get();
+  EXPECT_EQ(got.size(), 4u) << "seq 1 ... 4 decode";
+  EXPECT_EQ(non_finite_at, 5);
+}
+
+TEST(BenchServer, FreezeAfterRepeatsTheSensorsFromThatSeq) {
+  BenchServerOptions o = Options();
+  o.faults.freeze_after = 5;
+  BenchServer server(DefaultRigParams(), o);
+  auto session = std::async(std::launch::async, [&] { return server.Run(nullptr); });
+  const auto got = PlayLockstep(&server, 8);
+  (void)session.get();
+  ASSERT_EQ(got.size(), 8u);
+  for (std::size_t k = 4; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].measurement.p_P_Pa, got[3].measurement.p_P_Pa) << k;
+    EXPECT_EQ(got[k].measurement.y_m, got[3].measurement.y_m) << k;
+  }
+  EXPECT_NE(got[3].measurement.p_P_Pa, got[2].measurement.p_P_Pa) << "noise before the freeze";
+}
+
+TEST(BenchServer, StopAfterGoesSilentAfterThatSeq) {
+  BenchServerOptions o = Options();
+  o.faults.stop_after = 6;
+  BenchServer server(DefaultRigParams(), o);
+  auto session = std::async(std::launch::async, [&] { return server.Run(nullptr); });
+  const auto got = PlayLockstep(&server, 10);
+  const BenchServerResult r = session.get();
+  EXPECT_EQ(got.size(), 6u);
+  EXPECT_THAT(r.end, HasSubstr("went silent after seq 6"));
 }
 
 // `pneumo-rig serve --nan-after N` against the controller: the NaN datagram is dropped, the

@@ -43,6 +43,8 @@ TEST(LinkSafety, AStopAfterTimeoutsCarriesAFreshSeq) {
   const RunReport r = RunScripted(&bench);
   ASSERT_EQ(r.stop, StopKind::kTripped);
   EXPECT_EQ(r.trip.reason, TripReason::kMissingSamples);
+  EXPECT_THAT(r.StopMessage(), HasSubstr("measurements missing several samples in a row (3 in a row)"));
+  EXPECT_EQ(r.log.size(), 300u) << "every sample before the bench went silent";
   ExpectFreshRepeatedStop(bench);
   BenchSample s;
   EXPECT_EQ(bench.Wait(0, &s), WaitStatus::kTimeout);  // still silent, as scripted
