@@ -70,6 +70,7 @@ std::string ValueWithUnit(const Trip& trip) {
       return buffer;
     case TripReason::kPositionLimit:
     case TripReason::kFrozenPosition:
+    case TripReason::kPositionIgnoresForce:
     case TripReason::kEndStop:
       std::snprintf(buffer, sizeof buffer, " (y = %.4f m)", trip.value);
       return buffer;

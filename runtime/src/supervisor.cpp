@@ -13,6 +13,11 @@ SafetyLimits DefaultSafetyLimits(const model::Model& model) {
   constexpr double kPressureMargin_Pa = 0.3e5;
   limits.min_pressure_Pa = model.exhaust_pressure_Pa - kPressureMargin_Pa;
   limits.max_pressure_Pa = model.supply_pressure_Pa + kPressureMargin_Pa;
+  limits.frozen_model = {.area_P_m2 = model.geometry.area_P_m2,
+                         .area_N_m2 = model.geometry.area_N_m2,
+                         .external_force_N = model.mechanics.external_force_N,
+                         .max_mass_kg = 2.0 * model.mechanics.mass_kg,
+                         .max_friction_N = 1.9 * model.mechanics.dry_friction_N + 20.0};
   return limits;
 }
 
@@ -33,6 +38,9 @@ const char* Describe(TripReason reason) noexcept {
     case TripReason::kFrozenPressure: return "a frozen pressure sensor (identical samples)";
     case TripReason::kFrozenPosition:
       return "a frozen position sensor (identical samples while commanding motion)";
+    case TripReason::kPositionIgnoresForce:
+      return "a frozen position sensor (y repeats while the chamber pressures must move the "
+             "carriage)";
     case TripReason::kMissingSamples: return "measurements missing several samples in a row";
     case TripReason::kLinkLoss: return "too many measurements lost in the recent window";
     case TripReason::kLateSamples: return "measurements late several samples in a row";
@@ -53,6 +61,7 @@ void Supervisor::Reset() {
   has_previous_ = false;
   previous_ = {};
   same_p_P_ = same_p_N_ = same_y_ = 0;
+  push_sign_ = 0;
   consecutive_missing_ = consecutive_late_ = 0;
   history_ = 0;
 }
@@ -99,6 +108,26 @@ Trip Supervisor::CheckStatus(std::uint32_t status, double y_m) const noexcept {
   return {TripReason::kBenchWatchdog, 0.0};
 }
 
+double Supervisor::PushedTravel(const model::Measurement& m, bool repeated_y,
+                                double previous_t_s) noexcept {
+  const auto& f = limits_.frozen_model;
+  if (f.area_P_m2 <= 0.0 || f.max_mass_kg <= 0.0) return 0.0;
+  const double force_N = f.area_P_m2 * m.p_P_Pa - f.area_N_m2 * m.p_N_Pa - f.external_force_N;
+  const double accel = (std::abs(force_N) - f.max_friction_N) / f.max_mass_kg;
+  const int sign = force_N > 0.0 ? 1 : -1;
+  if (!repeated_y || !(accel > 0.0) || sign != push_sign_) {
+    // A new run starts at the previous sample (the first of the repeated pair) when this one
+    // repeats it under a push; else none.
+    push_sign_ = repeated_y && accel > 0.0 ? sign : 0;
+    push_since_s_ = previous_t_s;
+    push_min_accel_ = accel;
+    if (push_sign_ == 0) return 0.0;
+  }
+  push_min_accel_ = std::min(push_min_accel_, accel);
+  const double T = m.t_s - push_since_s_;
+  return push_min_accel_ * T * T / 8.0;
+}
+
 Trip Supervisor::Check(const model::Measurement& m, std::uint32_t gap, bool late,
                        double u_V) noexcept {
   // The loss window: gap - 1 samples lost, then this one received.
@@ -128,6 +157,8 @@ Trip Supervisor::Check(const model::Measurement& m, std::uint32_t gap, bool late
   } else {
     same_p_P_ = same_p_N_ = same_y_ = 1;
   }
+  const bool repeated_y = has_previous_ && !gap_after_previous && m.y_m == previous_.y_m;
+  const double pushed_travel_m = PushedTravel(m, repeated_y, previous_.t_s);
   previous_ = m;
   has_previous_ = true;
   if (std::min(same_p_P_, same_p_N_) >= limits_.frozen_acquisition_samples)
@@ -137,6 +168,7 @@ Trip Supervisor::Check(const model::Measurement& m, std::uint32_t gap, bool late
   if (same_p_N_ >= limits_.frozen_pressure_samples)
     return {TripReason::kFrozenPressure, m.p_N_Pa};
   if (same_y_ >= limits_.frozen_position_samples) return {TripReason::kFrozenPosition, m.y_m};
+  if (pushed_travel_m > limits_.frozen_travel_m) return {TripReason::kPositionIgnoresForce, m.y_m};
 
   if (const Trip loss = CheckLoss()) return loss;
   if (consecutive_late_ >= limits_.max_consecutive_late)

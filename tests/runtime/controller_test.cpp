@@ -25,7 +25,7 @@ using ::testing::HasSubstr;
 class FaultyPlant final : public model::Plant {
  public:
   explicit FaultyPlant(model::Plant* inner) : inner_(inner) {}
-  long nan_after = -1, freeze_after = -1, interrupt_after = -1;
+  long nan_after = -1, freeze_after = -1, freeze_y_after = -1, interrupt_after = -1;
   std::atomic<bool>* interrupt = nullptr;
 
   void Reset(double y_m) override {
@@ -41,6 +41,11 @@ class FaultyPlant final : public model::Plant {
     } else {
       frozen_ = m;
     }
+    if (freeze_y_after >= 0 && samples_ >= freeze_y_after) {
+      m.y_m = frozen_y_;
+    } else {
+      frozen_y_ = m.y_m;
+    }
     if (nan_after >= 0 && samples_ >= nan_after) m.p_N_Pa = std::numeric_limits<double>::quiet_NaN();
     if (interrupt && samples_ == interrupt_after) interrupt->store(true);
     ++samples_;
@@ -53,6 +58,7 @@ class FaultyPlant final : public model::Plant {
  private:
   model::Plant* inner_;
   model::Measurement frozen_;
+  double frozen_y_ = 0.0;
   long samples_ = 0;
 };
 
@@ -156,6 +162,18 @@ TEST(Controller, AFrozenSensorStopsWithinThreeSamples) {
   EXPECT_EQ(r.stats.samples, 502u) << "tripped at the 2nd frozen sample (3 identical)";
   EXPECT_EQ(r.log.size(), 502u);
   EXPECT_EQ(r.log.u_V.back(), 0.0);
+}
+
+// Only the position sensor sticks, mid-move: the law pushes harder and harder, and the pressures'
+// force says the carriage must have moved long before 25 repeated samples.
+TEST(Controller, AFrozenPositionSensorIsSeenFromThePressuresWithinAFewSamples) {
+  Rig rig;
+  rig.plant.freeze_y_after = 300;  // t = 1.2 s, in the first move
+  const RunReport r = RunHandTuned(&rig);
+  ASSERT_EQ(r.stop, StopKind::kTripped);
+  EXPECT_EQ(r.trip.reason, TripReason::kPositionIgnoresForce) << r.StopMessage();
+  EXPECT_LE(r.stats.samples, 300u + 10u) << r.StopMessage();
+  EXPECT_THAT(r.StopMessage(), HasSubstr("y repeats while the chamber pressures must move"));
 }
 
 TEST(Controller, CtrlCStopsAndKeepsEverySampleUpToIt) {

@@ -13,7 +13,8 @@
 //     the law commands |u| >= frozen_motion_u_V (a stuck carriage at small u is normal). With
 //     the virtual rig's 1 kPa noise and 15 Pa ADC step two readings repeat with probability
 //     ~0.4 %, so one channel repeating 3 times in a row happens every ~50000 samples: hence 6
-//     for a single channel, 3 when both repeat together;
+//     for a single channel, 3 when both repeat together; and y repeating while the pressures say
+//     the carriage must have moved (frozen_model, below: within a few samples of a hard push);
 //   - `max_consecutive_missing` samples in a row missing (the bench's own watchdog nulls the
 //     valves after the same count), or more than `max_missing_in_window` of the last
 //     `loss_window_samples` samples missing (a link that is losing too much);
@@ -44,6 +45,15 @@ struct SafetyLimits {
   int frozen_pressure_samples{6};
   int frozen_position_samples{25};
   double frozen_motion_u_V{2.0};
+  // The model's view of a frozen position (0 areas: off). While y repeats, the pressures' net
+  // force beyond the largest friction accelerates even the heaviest carriage by at least
+  // a = (|S_P p_P - S_N p_N - F_ext| - max_friction_N) / max_mass_kg, so over T it must have
+  // moved by a T^2 / 8 whatever its velocity was (the least a parabola spans): beyond
+  // frozen_travel_m it is the sensor that is stuck.
+  struct {
+    double area_P_m2{}, area_N_m2{}, external_force_N{}, max_mass_kg{}, max_friction_N{};
+  } frozen_model;
+  double frozen_travel_m{5e-5};  // ~6 LSB of a 16-bit sensor over 0.5 m, 10 sigma of its noise
   int max_consecutive_missing{3};
   int loss_window_samples{50};         // at most 64
   int max_missing_in_window{5};
@@ -59,7 +69,9 @@ struct SafetyLimits {
 };
 
 // Defaults from the model: soft position limit 20 mm (or 5 % of the stroke, whichever is more)
-// inside the end stops, pressures within 0.3 bar of [exhaust, supply], velocity 1.5 m/s.
+// inside the end stops, pressures within 0.3 bar of [exhaust, supply], velocity 1.5 m/s; the
+// frozen-position model with twice the mass and 1.9 times the dry friction plus 20 N (Table I's
+// bounds, and static friction above the Coulomb level).
 SafetyLimits DefaultSafetyLimits(const model::Model& model);
 
 enum class TripReason : std::uint8_t {
@@ -75,6 +87,7 @@ enum class TripReason : std::uint8_t {
   kFrozenSensors,
   kFrozenPressure,
   kFrozenPosition,
+  kPositionIgnoresForce,
   kMissingSamples,
   kLinkLoss,
   kLateSamples,
@@ -120,11 +133,16 @@ class Supervisor {
 
  private:
   Trip CheckLoss() noexcept;
+  // The least travel the pressures imply over the current run of repeated y (0: none).
+  double PushedTravel(const model::Measurement& m, bool repeated_y, double previous_t_s) noexcept;
 
   SafetyLimits limits_;
   bool has_previous_{};
   model::Measurement previous_;
   int same_p_P_{}, same_p_N_{}, same_y_{};
+  // The run of repeated y under a push of one sign: when it began, the least acceleration.
+  double push_since_s_{}, push_min_accel_{};
+  int push_sign_{};
   int consecutive_missing_{};
   int consecutive_late_{};
   std::uint64_t history_{};  // bit i: the sample i periods ago was missing
