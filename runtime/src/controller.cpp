@@ -22,6 +22,16 @@ bool Loggable(const model::Measurement& m) {
          std::isfinite(m.v_m_s) && m.p_P_Pa > 0.0 && m.p_N_Pa > 0.0;
 }
 
+Percentiles PercentilesOf(std::vector<std::uint32_t> v) {
+  Percentiles p;
+  if (v.empty()) return p;
+  std::sort(v.begin(), v.end());
+  p.p50 = v[(v.size() - 1) / 2];
+  p.p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(v.size()))) - 1)];
+  p.max = v.back();
+  return p;
+}
+
 Percentiles PercentilesUs(std::vector<std::int64_t> v) {
   Percentiles p;
   if (v.empty()) return p;
@@ -60,6 +70,7 @@ std::string ValueWithUnit(const Trip& trip) {
       return buffer;
     case TripReason::kPositionLimit:
     case TripReason::kFrozenPosition:
+    case TripReason::kPositionIgnoresForce:
     case TripReason::kEndStop:
       std::snprintf(buffer, sizeof buffer, " (y = %.4f m)", trip.value);
       return buffer;
@@ -73,11 +84,25 @@ std::string ValueWithUnit(const Trip& trip) {
     case TripReason::kLinkLoss:
       std::snprintf(buffer, sizeof buffer, " (%.0f missing)", trip.value);
       return buffer;
+    case TripReason::kCommandLag:
+      std::snprintf(buffer, sizeof buffer, " (%.0f samples)", trip.value);
+      return buffer;
+    case TripReason::kSeqJump:
+      std::snprintf(buffer, sizeof buffer, " from %u to %u", trip.seq_from, trip.seq_to);
+      return buffer;
     default: return "";
   }
 }
 
 }  // namespace
+
+std::string LoopStats::CommandLagText() const {
+  if (lag_known == 0) return "unknown (the bench leaves applied_seq 0)";
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "p50 %.0f, max %.0f samples", command_lag.p50,
+                command_lag.max);
+  return buffer;
+}
 
 std::string RunReport::StopMessage() const {
   char buffer[64];
@@ -104,43 +129,83 @@ Controller::Controller(Bench* bench, const model::Gains& gains,
 
 Controller::~Controller() = default;
 
-void Controller::Prepare(const BenchSample& first) {
+void Controller::Prepare() {
   const double Ts = gains_.controller.sample_time_s;
-  run_trajectory_ = WithApproach(trajectory_, first.measurement.y_m, options_);
+  // The longest approach: across the whole stroke (WithApproach's duration), then the hold.
+  const double approach_s =
+      std::max(0.5, 15.0 * gains_.model.geometry.stroke_m / (8.0 * options_.approach_velocity_m_s)) +
+      options_.approach_hold_s;
   const std::size_t n =
-      static_cast<std::size_t>(std::floor(run_trajectory_.duration_s() / Ts + 1e-9)) + 1;
-  last_index_ = n - 1;
-  period_ns_ = std::llround(Ts * 1e9);
-  tolerance_ns_ = std::llround(options_.limits.late_tolerance_fraction * Ts * 1e9);
+      static_cast<std::size_t>(std::floor((trajectory_.duration_s() + approach_s) / Ts + 1e-9)) + 1;
   log_ = std::make_unique<SampleLog>(options_.log_ring_capacity, n + 8);
   jitter_ns_.clear();
   compute_ns_.clear();
+  lag_.clear();
   jitter_ns_.reserve(n + 8);
   compute_ns_.reserve(n + 8);
+  lag_.reserve(n + 8);
+  (void)trajectory_.At(0.0);  // touch the code and data once before the loop
+  log_->StartDrain();
+}
+
+void Controller::Begin(const BenchSample& first) {
+  const double Ts = gains_.controller.sample_time_s;
+  run_trajectory_ = WithApproach(trajectory_, first.measurement.y_m, options_);
+  last_index_ = static_cast<std::size_t>(std::floor(run_trajectory_.duration_s() / Ts + 1e-9));
+  period_ns_ = std::llround(Ts * 1e9);
+  tolerance_ns_ = std::llround(options_.limits.late_tolerance_fraction * Ts * 1e9);
   law_.Reset();
   supervisor_.Reset();
   first_ = first;
   seq0_ = first.seq;
-  last_seq_ = first.seq - 1;  // the first sample has gap 1
+  last_seq_ = first.seq == 1 ? 0u : first.seq - 1;  // the first sample has gap 1
+  last_sent_seq_ = 0;
+  stop_sent_ = false;
   offset_ns_ = first.arrival_ns;
   last_arrival_ns_ = first.arrival_ns;
   timeouts_since_sample_ = 0;
   stats_ = {};
   stop_ = StopKind::kCompleted;
   trip_ = {};
-  (void)run_trajectory_.At(0.0);  // touch the code and data once before the loop
-  log_->StartDrain();
 }
 
-void Controller::SendStop() noexcept {
-  (void)bench_->Send({.seq = last_seq_, .u_V = 0.0, .flags = model::kCommandStop});
+std::uint32_t Controller::FreshSeq() const noexcept {
+  if (last_sent_seq_ == 0 || model::SeqNewer(last_seq_, last_sent_seq_)) return last_seq_;
+  return model::NextSeq(last_sent_seq_);
+}
+
+void Controller::Send(const model::BenchCommand& command) noexcept {
+  if (command.flags & model::kCommandStop) {
+    // The counters as of the first stop: a bench that ends at once makes the repeats fail
+    // (ICMP port unreachable), which is no failure of the run.
+    (void)bench_->Send(command);
+    stats_.bench = bench_->counters();
+    stop_sent_ = true;
+    for (int i = 1; i < kStopRepeats; ++i) (void)bench_->Send(command);
+  } else {
+    (void)bench_->Send(command);
+  }
+  last_sent_seq_ = command.seq;
 }
 
 bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
   const std::int64_t received_ns = SteadyNs();
-  const std::uint32_t gap = sample.seq - last_seq_;
+  const std::uint32_t gap = model::SeqSteps(last_seq_, sample.seq);
+  // Periods since the previous sample arrived, rounded up: how far seq may honestly have moved.
+  const std::int64_t elapsed_periods =
+      (sample.arrival_ns - last_arrival_ns_ + period_ns_ - 1) / period_ns_;
+  if (stats_.samples > 0) {
+    if (const Trip jump = supervisor_.CheckSeqJump(last_seq_, sample.seq, gap, elapsed_periods)) {
+      // Not a sample: no law step, no log record; the stop answers the bench's current seq.
+      *trip = jump;
+      trip_ = jump;
+      stop_ = StopKind::kTripped;
+      Send({.seq = sample.seq, .u_V = 0.0, .flags = model::kCommandStop});
+      return true;
+    }
+  }
   stats_.missed += gap - 1;
-  const std::uint32_t index = sample.seq - seq0_;
+  const std::uint32_t index = model::SeqSteps(seq0_, sample.seq);
   const double t_s = static_cast<double>(index) * gains_.controller.sample_time_s;
 
   // Expected arrival: the earliest arrival seen, relative to the sample clock.
@@ -156,26 +221,39 @@ bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
   timeouts_since_sample_ = 0;
 
   const model::Measurement& m = sample.measurement;
+  last_y_m_ = m.y_m;
   const model::ReferencePoint ref = run_trajectory_.At(t_s);
   const model::LawOutput out = law_.Step(m, ref);
   *trip = supervisor_.Check(m, gap, late, out.u_V);
+  // formats.md's latency: with no delay, measurement n reports the command of n - 1 applied.
+  const bool lag_known = sample.applied_seq != 0 && model::SeqNewer(sample.seq, sample.applied_seq);
+  const std::uint32_t lag = lag_known ? model::SeqSteps(sample.applied_seq, sample.seq) - 1 : 0u;
+  if (lag_known) {
+    ++stats_.lag_known;
+    if (lag_.size() < lag_.capacity()) lag_.push_back(lag);
+    if (!*trip) *trip = supervisor_.CheckLag(lag);
+  }
   const bool end = index >= last_index_;
   const bool stop = *trip || end;
   const model::BenchCommand command{.seq = sample.seq,
                                     .u_V = stop ? 0.0 : out.u_V,
                                     .flags = stop ? model::kCommandStop : 0u};
-  (void)bench_->Send(command);
+  Send(command);
+  const std::int64_t latency_ns = bench_->now_ns() - sample.arrival_ns;
   if (compute_ns_.size() < compute_ns_.capacity()) compute_ns_.push_back(SteadyNs() - received_ns);
+
+  if (Loggable(m)) {
+    const LogRecord record{t_s, command.u_V, m.p_P_Pa, m.p_N_Pa, m.y_m, m.v_m_s, ref.y_m,
+                           lag_known ? static_cast<double>(lag) : -1.0,
+                           static_cast<double>(latency_ns) * 1e-3};
+    if (!log_->Push(record) && !stop) {
+      *trip = {TripReason::kLoggerOverrun, 0.0};
+      Send({.seq = FreshSeq(), .u_V = 0.0, .flags = model::kCommandStop});
+    }
+  }
   ++stats_.samples;
   stop_time_s_ = t_s;
 
-  if (Loggable(m)) {
-    const LogRecord record{t_s, command.u_V, m.p_P_Pa, m.p_N_Pa, m.y_m, m.v_m_s, ref.y_m};
-    if (!log_->Push(record) && !stop) {
-      *trip = {TripReason::kLoggerOverrun, 0.0};
-      SendStop();
-    }
-  }
   if (*trip) {
     trip_ = *trip;
     stop_ = StopKind::kTripped;
@@ -199,34 +277,47 @@ StopKind Controller::RunLoop(const std::atomic<bool>* interrupt) noexcept {
     }
     if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed)) {
       stop_ = StopKind::kInterrupted;
-      SendStop();
+      Send({.seq = FreshSeq(), .u_V = 0.0, .flags = model::kCommandStop});
       break;
     }
-    const std::uint32_t next = last_seq_ + 1 + static_cast<std::uint32_t>(timeouts_since_sample_);
-    const std::int64_t expected_ns =
-        offset_ns_ + static_cast<std::int64_t>(next - seq0_) * period_ns_;
+    // Index (seq - seq_0 steps) of the sample awaited.
+    const std::uint32_t next = model::SeqSteps(seq0_, last_seq_) + 1 +
+                               static_cast<std::uint32_t>(timeouts_since_sample_);
+    const std::int64_t expected_ns = offset_ns_ + static_cast<std::int64_t>(next) * period_ns_;
     const WaitStatus status = bench_->Wait(expected_ns + tolerance_ns_, &sample);
-    Trip trip;
+    // A late measurement's status bits count (formats.md): with the sample's own, or alone.
+    const std::uint32_t late_status = bench_->TakeLateStatus();
+    if (status == WaitStatus::kSample) {
+      sample.measurement.status |= late_status;
+      have_sample = true;
+      continue;
+    }
+    Trip trip = supervisor_.CheckStatus(late_status, last_y_m_);
     switch (status) {
-      case WaitStatus::kSample: have_sample = true; continue;
-      case WaitStatus::kTimeout:
+      case WaitStatus::kSample: break;
+      case WaitStatus::kTimeout: {
         ++stats_.timeouts;
         ++timeouts_since_sample_;
-        trip = supervisor_.Missing();
+        const Trip missing = supervisor_.Missing();
+        if (!trip) trip = missing;
         break;
-      case WaitStatus::kBadSensor: trip = {TripReason::kNonFiniteSensor, 0.0}; break;
-      case WaitStatus::kClosed: trip = {TripReason::kBenchClosed, 0.0}; break;
+      }
+      case WaitStatus::kBadSensor:
+        if (!trip) trip = {TripReason::kNonFiniteSensor, 0.0};
+        break;
+      case WaitStatus::kClosed:
+        if (!trip) trip = {TripReason::kBenchClosed, 0.0};
+        break;
     }
     if (trip) {
       trip_ = trip;
       stop_ = StopKind::kTripped;
-      stop_time_s_ = static_cast<double>(static_cast<std::uint32_t>(next - seq0_)) *
-                     gains_.controller.sample_time_s;
-      SendStop();
+      stop_time_s_ = static_cast<double>(next) * gains_.controller.sample_time_s;
+      Send({.seq = FreshSeq(), .u_V = 0.0, .flags = model::kCommandStop});
       break;
     }
   }
-  stats_.bench = bench_->counters();
+  if (!stop_sent_) stats_.bench = bench_->counters();
   return stop_;
 }
 
@@ -238,6 +329,7 @@ RunReport Controller::Finish() {
   report.stats = stats_;
   report.stats.jitter_us = PercentilesUs(jitter_ns_);
   report.stats.compute_us = PercentilesUs(compute_ns_);
+  report.stats.command_lag = PercentilesOf(lag_);
   report.log = log_ ? log_->Finish() : model::RigLog{};
   model::RigLog& log = report.log;
   const model::Model& m = gains_.model;
@@ -255,10 +347,15 @@ RunReport Controller::Finish() {
   log.metadata.emplace_back("controller", controller);
   if (!options_.gains_name.empty()) log.metadata.emplace_back("gains", options_.gains_name);
   if (options_.unverified) log.metadata.emplace_back("unverified", "true");
+  for (const auto& line : options_.metadata) log.metadata.push_back(line);
+  log.metadata.emplace_back("columns",
+                            "command_lag = seq - 1 - applied_seq (-1: unknown), latency = "
+                            "measurement arrival to command sent");
   log.metadata.emplace_back("stop", report.StopMessage());
   log.metadata.emplace_back("samples_missed", std::to_string(stats_.missed));
   log.metadata.emplace_back("samples_late", std::to_string(stats_.late));
   log.metadata.emplace_back("datagrams_dropped", std::to_string(stats_.bench.dropped()));
+  log.metadata.emplace_back("command_lag", report.stats.CommandLagText());
   report.metrics = ComputeTrackingMetrics(run_trajectory_, log.t_s, log.y_m, log.y_ref_m);
   return report;
 }

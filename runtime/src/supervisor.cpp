@@ -13,6 +13,11 @@ SafetyLimits DefaultSafetyLimits(const model::Model& model) {
   constexpr double kPressureMargin_Pa = 0.3e5;
   limits.min_pressure_Pa = model.exhaust_pressure_Pa - kPressureMargin_Pa;
   limits.max_pressure_Pa = model.supply_pressure_Pa + kPressureMargin_Pa;
+  limits.frozen_model = {.area_P_m2 = model.geometry.area_P_m2,
+                         .area_N_m2 = model.geometry.area_N_m2,
+                         .external_force_N = model.mechanics.external_force_N,
+                         .max_mass_kg = 2.0 * model.mechanics.mass_kg,
+                         .max_friction_N = 1.9 * model.mechanics.dry_friction_N + 20.0};
   return limits;
 }
 
@@ -33,11 +38,17 @@ const char* Describe(TripReason reason) noexcept {
     case TripReason::kFrozenPressure: return "a frozen pressure sensor (identical samples)";
     case TripReason::kFrozenPosition:
       return "a frozen position sensor (identical samples while commanding motion)";
+    case TripReason::kPositionIgnoresForce:
+      return "a frozen position sensor (y repeats while the chamber pressures must move the "
+             "carriage)";
     case TripReason::kMissingSamples: return "measurements missing several samples in a row";
     case TripReason::kLinkLoss: return "too many measurements lost in the recent window";
     case TripReason::kLateSamples: return "measurements late several samples in a row";
     case TripReason::kBenchClosed: return "the bench closed the link";
     case TripReason::kLoggerOverrun: return "the logger fell behind (a sample would be lost)";
+    case TripReason::kSeqJump: return "the measurement seq jumped";
+    case TripReason::kCommandLag:
+      return "commands take effect too late (lag n - 1 - applied_seq above the budget)";
   }
   return "?";
 }
@@ -50,6 +61,7 @@ void Supervisor::Reset() {
   has_previous_ = false;
   previous_ = {};
   same_p_P_ = same_p_N_ = same_y_ = 0;
+  push_sign_ = 0;
   consecutive_missing_ = consecutive_late_ = 0;
   history_ = 0;
 }
@@ -72,6 +84,50 @@ Trip Supervisor::Missing() noexcept {
   return {};
 }
 
+Trip Supervisor::CheckSeqJump(std::uint32_t previous_seq, std::uint32_t seq, std::uint32_t gap,
+                              std::int64_t elapsed_periods) const noexcept {
+  if (static_cast<std::int64_t>(gap) <= std::max<std::int64_t>(elapsed_periods, 1) +
+                                             limits_.seq_jump_slack_samples)
+    return {};
+  Trip trip{TripReason::kSeqJump, static_cast<double>(gap)};
+  trip.seq_from = previous_seq;
+  trip.seq_to = seq;
+  return trip;
+}
+
+Trip Supervisor::CheckLag(std::uint32_t lag_samples) const noexcept {
+  if (static_cast<std::int64_t>(lag_samples) <= limits_.max_command_lag_samples) return {};
+  return {TripReason::kCommandLag, static_cast<double>(lag_samples)};
+}
+
+Trip Supervisor::CheckStatus(std::uint32_t status, double y_m) const noexcept {
+  const std::uint32_t bits = status & limits_.trip_status_bits;
+  if (bits == 0) return {};
+  if (bits & model::kStatusEndStop) return {TripReason::kEndStop, y_m};
+  if (bits & model::kStatusSensorFault) return {TripReason::kBenchSensorFault, 0.0};
+  return {TripReason::kBenchWatchdog, 0.0};
+}
+
+double Supervisor::PushedTravel(const model::Measurement& m, bool repeated_y,
+                                double previous_t_s) noexcept {
+  const auto& f = limits_.frozen_model;
+  if (f.area_P_m2 <= 0.0 || f.max_mass_kg <= 0.0) return 0.0;
+  const double force_N = f.area_P_m2 * m.p_P_Pa - f.area_N_m2 * m.p_N_Pa - f.external_force_N;
+  const double accel = (std::abs(force_N) - f.max_friction_N) / f.max_mass_kg;
+  const int sign = force_N > 0.0 ? 1 : -1;
+  if (!repeated_y || !(accel > 0.0) || sign != push_sign_) {
+    // A new run starts at the previous sample (the first of the repeated pair) when this one
+    // repeats it under a push; else none.
+    push_sign_ = repeated_y && accel > 0.0 ? sign : 0;
+    push_since_s_ = previous_t_s;
+    push_min_accel_ = accel;
+    if (push_sign_ == 0) return 0.0;
+  }
+  push_min_accel_ = std::min(push_min_accel_, accel);
+  const double T = m.t_s - push_since_s_;
+  return push_min_accel_ * T * T / 8.0;
+}
+
 Trip Supervisor::Check(const model::Measurement& m, std::uint32_t gap, bool late,
                        double u_V) noexcept {
   // The loss window: gap - 1 samples lost, then this one received.
@@ -81,11 +137,7 @@ Trip Supervisor::Check(const model::Measurement& m, std::uint32_t gap, bool late
   consecutive_missing_ = 0;
   consecutive_late_ = late ? consecutive_late_ + 1 : 0;
 
-  if (const std::uint32_t bits = m.status & limits_.trip_status_bits) {
-    if (bits & model::kStatusEndStop) return {TripReason::kEndStop, m.y_m};
-    if (bits & model::kStatusSensorFault) return {TripReason::kBenchSensorFault, 0.0};
-    return {TripReason::kBenchWatchdog, 0.0};
-  }
+  if (const Trip status = CheckStatus(m.status, m.y_m)) return status;
   if (!(std::isfinite(m.p_P_Pa) && std::isfinite(m.p_N_Pa) && std::isfinite(m.y_m) &&
         std::isfinite(m.v_m_s) && std::isfinite(m.t_s))) {
     return {TripReason::kNonFiniteSensor, 0.0};
@@ -105,6 +157,8 @@ Trip Supervisor::Check(const model::Measurement& m, std::uint32_t gap, bool late
   } else {
     same_p_P_ = same_p_N_ = same_y_ = 1;
   }
+  const bool repeated_y = has_previous_ && !gap_after_previous && m.y_m == previous_.y_m;
+  const double pushed_travel_m = PushedTravel(m, repeated_y, previous_.t_s);
   previous_ = m;
   has_previous_ = true;
   if (std::min(same_p_P_, same_p_N_) >= limits_.frozen_acquisition_samples)
@@ -114,6 +168,7 @@ Trip Supervisor::Check(const model::Measurement& m, std::uint32_t gap, bool late
   if (same_p_N_ >= limits_.frozen_pressure_samples)
     return {TripReason::kFrozenPressure, m.p_N_Pa};
   if (same_y_ >= limits_.frozen_position_samples) return {TripReason::kFrozenPosition, m.y_m};
+  if (pushed_travel_m > limits_.frozen_travel_m) return {TripReason::kPositionIgnoresForce, m.y_m};
 
   if (const Trip loss = CheckLoss()) return loss;
   if (consecutive_late_ >= limits_.max_consecutive_late)

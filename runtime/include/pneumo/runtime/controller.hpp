@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pneumo/model/gains.hpp"
@@ -39,6 +40,7 @@ struct ControllerOptions {
   std::size_t log_ring_capacity{4096};  // samples between two drains of the logger thread
   bool unverified{false};            // written in the log metadata as "unverified: true"
   std::string gains_name;            // written in the log metadata when not empty
+  std::vector<std::pair<std::string, std::string>> metadata;  // more log metadata lines
 };
 
 enum class StopKind { kCompleted, kTripped, kInterrupted };
@@ -54,7 +56,11 @@ struct LoopStats {
   std::size_t timeouts{};      // periods that passed without a sample
   Percentiles jitter_us;       // |arrival interval - Ts| between consecutive samples
   Percentiles compute_us;      // sample received -> command sent
+  std::size_t lag_known{};     // samples whose applied_seq said which command was applied
+  Percentiles command_lag;     // n - 1 - applied_seq over those, in samples
   BenchCounters bench;
+  // "p50 0, max 1 samples", or "unknown (...)" when the bench leaves applied_seq 0.
+  std::string CommandLagText() const;
 };
 
 struct RunReport {
@@ -79,9 +85,18 @@ class Controller {
   Controller(const Controller&) = delete;
   Controller& operator=(const Controller&) = delete;
 
-  // Before the loop, with the bench's first (unanswered) sample: builds the trajectory to run
-  // (with the approach), reserves every buffer and starts the logger thread.
-  void Prepare(const BenchSample& first);
+  // Before the bench starts: reserves every buffer (for the trajectory and the longest approach
+  // the stroke allows) and starts the logger thread, so that the bench's first sample finds
+  // the controller ready.
+  void Prepare();
+  // With the bench's first (unanswered) sample: the trajectory to run (with the approach) and
+  // the loop's state. Quick: nothing but the approach's few segments is allocated.
+  void Begin(const BenchSample& first);
+  // Both, for a bench that is already running.
+  void Prepare(const BenchSample& first) {
+    Prepare();
+    Begin(first);
+  }
   // The loop, until the trajectory ends, a trip, or *interrupt becomes true (may be null).
   [[nodiscard]] StopKind RunLoop(const std::atomic<bool>* interrupt) noexcept;
   // After the loop: joins the logger and builds the report.
@@ -92,7 +107,10 @@ class Controller {
  private:
   struct Sample;
   [[nodiscard]] bool Process(const BenchSample& sample, Trip* trip) noexcept;
-  void SendStop() noexcept;
+  // A seq for a stop newer than every command sent: the newest measurement's when it is not
+  // answered yet, else the one after the last command (after a timeout, a NaN, Ctrl-C).
+  std::uint32_t FreshSeq() const noexcept;
+  void Send(const model::BenchCommand& command) noexcept;
 
   Bench* bench_;
   model::Gains gains_;
@@ -109,7 +127,10 @@ class Controller {
   std::int64_t tolerance_ns_{};
   std::int64_t offset_ns_{};        // min over samples of arrival - (seq - seq_0) Ts
   std::uint32_t seq0_{}, last_seq_{};
+  std::uint32_t last_sent_seq_{};   // of the last command sent (0: none yet)
+  bool stop_sent_{};
   std::int64_t last_arrival_ns_{};
+  double last_y_m_{};               // of the last sample used (for an end stop reported late)
   std::size_t last_index_{};        // seq - seq_0 of the last sample of the trajectory
   std::size_t timeouts_since_sample_{};
   StopKind stop_{StopKind::kCompleted};
@@ -117,6 +138,7 @@ class Controller {
   double stop_time_s_{};
   LoopStats stats_;
   std::vector<std::int64_t> jitter_ns_, compute_ns_;  // reserved in Prepare
+  std::vector<std::uint32_t> lag_;
   bool logger_overrun_{};
 };
 

@@ -1,10 +1,11 @@
 // The gate a gains file passes before the loop starts. The reader (model::ReadGains) has already
 // checked the schema and the types; this checks that the gains are fit to drive this bench:
-// finite values, a usable law (0 < alpha_m < alpha_M), the sample time equal to the bench's, the
-// embedded model present, and - unless allow_unverified - a validation block that passed
-// (`passed` or `pass` true: the spec was shown to hold) and a certificate block that states what
-// eq. 18 proves (`holds` true or false). The spec shown is what the gate requires; the proof is
-// reported as it is, never merged with it (tuned gains often pass with no proof at all).
+// finite values, a usable law (0 < alpha_m < alpha_M), the embedded model present, and - unless
+// allow_unverified - a validation block that passed (`passed` or `pass` true: the spec was shown
+// to hold) and a certificate block that states what eq. 18 proves (`holds` true or false). The
+// spec shown is what the gate requires; the proof is reported as it is, never merged with it
+// (tuned gains often pass with no proof at all). Once the bench runs, its period must be within
+// a few % of the gains' (CheckSampleTime).
 #pragma once
 
 #include <string>
@@ -24,9 +25,20 @@ struct GateResult {
   std::vector<std::string> waived;     // what --allow-unverified let through, one line each
 };
 
-// Throws model::FormatError "NAME: /json/path: what" naming the first field that fails, e.g.
-// "gains.json: /validation/passed is false" or "gains.json: /controller/sample_time_s: 0.005 s,
-// but the bench samples every 0.004 s".
+// A bench's period (a median over a window of jittery t_s) may differ from the gains' sample
+// time by this fraction.
+inline constexpr double kSampleTimeTolerance = 0.05;
+
+// Everything that needs no bench, so that a refusal comes before the first hello. Throws
+// model::FormatError "NAME: /json/path: what" naming the first field that fails, e.g.
+// "gains.json: /validation/passed is false".
+GateResult CheckGains(const model::Gains& gains, const std::string& name,
+                      const GateOptions& options);
+// Once the bench has started: "gains.json: /controller/sample_time_s: 0.005 s, but the bench
+// samples every 0.004 s (...)" beyond kSampleTimeTolerance.
+void CheckSampleTime(const model::Gains& gains, const std::string& name,
+                     double bench_sample_time_s);
+// Both.
 GateResult CheckGains(const model::Gains& gains, const std::string& name,
                       double bench_sample_time_s, const GateOptions& options);
 

@@ -1,0 +1,200 @@
+// What the loop does when the link misbehaves (issue "safe on a real bench"), on the scripted
+// in-process bench: deterministic, simulated time.
+#include <atomic>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "pneumo/model/bench_protocol.hpp"
+#include "pneumo/model/errors.hpp"
+#include "pneumo/runtime/session.hpp"
+#include "runtime/runtime_test_support.hpp"
+#include "runtime/scripted_bench.hpp"
+
+namespace pneumo::runtime {
+namespace {
+
+using ::testing::HasSubstr;
+
+RunReport RunScripted(test::ScriptedBench* bench, const std::atomic<bool>* interrupt = nullptr) {
+  SessionOptions options;
+  options.gate.allow_unverified = true;
+  return RunSession(bench, test::HandTunedGains(), "hand.json", model::PaperTrajectory(), options,
+                    interrupt);
+}
+
+// The stop must reach a bench that drops commands with an old seq: newer than every command
+// sent before it, and repeated.
+void ExpectFreshRepeatedStop(const test::ScriptedBench& bench) {
+  const auto stops = bench.stops();
+  ASSERT_EQ(stops.size(), static_cast<std::size_t>(kStopRepeats));
+  for (const auto& s : stops) {
+    EXPECT_EQ(s.seq, stops.front().seq);
+    EXPECT_EQ(s.u_V, 0.0);
+  }
+  EXPECT_TRUE(model::SeqNewer(stops.front().seq, bench.newest_before_stop()))
+      << "stop seq " << stops.front().seq << " was already answered ("
+      << bench.newest_before_stop() << ")";
+}
+
+TEST(LinkSafety, AStopAfterTimeoutsCarriesAFreshSeq) {
+  test::ScriptedBench bench;
+  bench.silent_from = 300;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped);
+  EXPECT_EQ(r.trip.reason, TripReason::kMissingSamples);
+  EXPECT_THAT(r.StopMessage(), HasSubstr("measurements missing several samples in a row (3 in a row)"));
+  EXPECT_EQ(r.log.size(), 300u) << "every sample before the bench went silent";
+  ExpectFreshRepeatedStop(bench);
+  BenchSample s;
+  EXPECT_EQ(bench.Wait(0, &s), WaitStatus::kTimeout);  // still silent, as scripted
+}
+
+TEST(LinkSafety, AStopAfterANonFiniteDatagramCarriesAFreshSeq) {
+  test::ScriptedBench bench;
+  bench.bad_sensor_at = 300;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped);
+  EXPECT_EQ(r.trip.reason, TripReason::kNonFiniteSensor);
+  ExpectFreshRepeatedStop(bench);
+  BenchSample s;
+  EXPECT_EQ(bench.Wait(0, &s), WaitStatus::kClosed) << "the bench honoured the stop";
+}
+
+TEST(LinkSafety, AStopAfterCtrlCCarriesAFreshSeq) {
+  test::ScriptedBench bench;
+  std::atomic<bool> interrupt{false};
+  bench.interrupt = &interrupt;
+  bench.interrupt_at = 300;
+  const RunReport r = RunScripted(&bench, &interrupt);
+  ASSERT_EQ(r.stop, StopKind::kInterrupted);
+  ExpectFreshRepeatedStop(bench);
+}
+
+TEST(LinkSafety, TheLastCommandIsARepeatedStop) {
+  test::ScriptedBench bench;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  ExpectFreshRepeatedStop(bench);
+}
+
+TEST(LinkSafety, AnEndStopReportedByALateMeasurementStopsTheRun) {
+  test::ScriptedBench bench;
+  bench.late_status_at = 500;
+  bench.late_status = model::kStatusEndStop;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped) << r.StopMessage();
+  EXPECT_EQ(r.trip.reason, TripReason::kEndStop);
+  EXPECT_EQ(r.stats.samples, 501u) << "tripped at the sample that came with it";
+  ExpectFreshRepeatedStop(bench);
+}
+
+TEST(LinkSafety, ALateEndStopCountsEvenWhenNoSampleComesWithIt) {
+  test::ScriptedBench bench;
+  bench.late_status_at = 500;
+  bench.late_status = model::kStatusEndStop;
+  bench.silent_from = 500;  // the late datagram is all that comes
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped) << r.StopMessage();
+  EXPECT_EQ(r.trip.reason, TripReason::kEndStop) << r.StopMessage();
+}
+
+TEST(LinkSafety, ASeqJumpStopsSayingSoWithoutUsingTheSample) {
+  test::ScriptedBench bench;
+  bench.seq_jump_at = 300;  // the 300th Wait returns seq 301 + 100000
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped);
+  EXPECT_EQ(r.trip.reason, TripReason::kSeqJump);
+  EXPECT_THAT(r.StopMessage(),
+              HasSubstr("safety stop at t = 1.196 s: the measurement seq jumped from 300 to 100301"));
+  EXPECT_EQ(r.stats.missed, 0u) << "the jump is not counted as lost samples";
+  EXPECT_EQ(r.stats.samples, 300u);
+  EXPECT_EQ(r.log.size(), 300u);
+  const auto stops = bench.stops();
+  ASSERT_FALSE(stops.empty());
+  EXPECT_EQ(stops.front().seq, 100301u) << "the stop answers the bench's own seq";
+}
+
+TEST(LinkSafety, AWrapOfSeqPastZeroIsOneSample) {
+  test::ScriptedBench bench;
+  bench.first_seq = 0xffffffffu - 500;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.samples, 1141u);
+  EXPECT_EQ(r.stats.missed, 0u);
+  EXPECT_NEAR(r.log.t_s.back(), 4.56, 1e-9);
+}
+
+TEST(CommandLag, IsReportedAndLoggedPerSample) {
+  test::ScriptedBench bench;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.lag_known, r.stats.samples - 1) << "all but the first sample";
+  EXPECT_EQ(r.stats.CommandLagText(), "p50 0, max 0 samples");
+  ASSERT_EQ(r.log.extra_columns.size(), 2u);
+  EXPECT_EQ(r.log.extra_columns[0].first, "command_lag[samples]");
+  ASSERT_EQ(r.log.extra_columns[0].second.size(), r.log.size());
+  EXPECT_EQ(r.log.extra_columns[0].second.front(), -1.0) << "the first sample: nothing applied";
+  EXPECT_EQ(r.log.extra_columns[0].second.back(), 0.0);
+  EXPECT_EQ(r.log.extra_columns[1].first, "latency[us]");
+}
+
+TEST(CommandLag, AConstantLagWithinTheBudgetIsReported) {
+  test::ScriptedBench bench;
+  bench.extra_lag = 1;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.CommandLagText(), "p50 1, max 1 samples");
+}
+
+TEST(CommandLag, BeyondTheBudgetStops) {
+  test::ScriptedBench bench;
+  bench.extra_lag = 3;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped);
+  EXPECT_EQ(r.trip.reason, TripReason::kCommandLag);
+  EXPECT_THAT(r.StopMessage(), HasSubstr("commands take effect too late"));
+  EXPECT_THAT(r.StopMessage(), HasSubstr("(3 samples)"));
+  ExpectFreshRepeatedStop(bench);
+}
+
+TEST(CommandLag, IsUnknownWhenTheBenchLeavesAppliedSeqZero) {
+  test::ScriptedBench bench;
+  bench.reports_applied = false;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.lag_known, 0u);
+  EXPECT_EQ(r.stats.CommandLagText(), "unknown (the bench leaves applied_seq 0)");
+}
+
+TEST(SessionStart, TheLoggerRunsBeforeTheBenchIsStarted) {
+  test::ScriptedBench bench;
+  const long threads_before = test::ScriptedBench::ThreadCount();
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(bench.starts, 1);
+  EXPECT_EQ(bench.threads_at_start, threads_before + 1) << "the logger thread was not running";
+}
+
+TEST(SessionStart, RefusedGainsNeverStartTheBench) {
+  test::ScriptedBench bench;
+  SessionOptions options;  // no --allow-unverified: hand-tuned gains are refused
+  EXPECT_THROW((void)RunSession(&bench, test::HandTunedGains(), "hand.json",
+                                model::PaperTrajectory(), options, nullptr),
+               model::FormatError);
+  EXPECT_EQ(bench.starts, 0) << "no hello before the refusal";
+  EXPECT_TRUE(bench.sent.empty());
+}
+
+TEST(LinkSafety, TheInProcessBenchHonoursAStopWhateverItsSeq) {
+  rig::VirtualRig rig(rig::DefaultRigParams(), {.seed = 1});
+  InProcessBench bench(&rig, {.sample_time_s = 0.004});
+  const BenchSample first = bench.Start();
+  BenchSample s;
+  ASSERT_EQ(bench.Wait(0, &s), WaitStatus::kSample);
+  ASSERT_TRUE(bench.Send({.seq = first.seq, .u_V = 0.0, .flags = model::kCommandStop}));
+  EXPECT_EQ(bench.Wait(0, &s), WaitStatus::kClosed);
+}
+
+}  // namespace
+}  // namespace pneumo::runtime
