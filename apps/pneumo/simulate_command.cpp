@@ -40,6 +40,12 @@ int RunSimulate(const SimulateArgs& args) {
       : validated_trajectory
           ? model::TrajectoryFromJson(gains.validation.at("trajectory"), args.gains_path + ": /validation/trajectory")
           : model::PaperTrajectory(gains.model.geometry.stroke_m);
+  if (validated_trajectory && !args.trajectory_path.empty() &&
+      !model::SameSegments(trajectory, model::TrajectoryFromJson(gains.validation.at("trajectory"),
+                                                                 args.gains_path + ": /validation/trajectory")))
+    std::fprintf(stderr, "pneumo simulate: warning: %s is not the trajectory %s was validated on; "
+                 "what its validation shows does not cover this run\n",
+                 args.trajectory_path.c_str(), args.gains_path.c_str());
   const double Ts = gains.controller.sample_time_s;
 
   std::unique_ptr<model::Plant> plant;

@@ -118,6 +118,7 @@ int Run(const Args& args) {
   options.controller.metadata.emplace_back("trajectory", trajectory_note);
   const runtime::RunReport r = runtime::RunSession(bench.get(), gains, args.gains_path,
                                                    trajectory, options, &g_interrupted);
+  if (!r.proof.empty()) std::printf("pneumo-run: %s\n", r.proof.c_str());
   for (const std::string& w : r.waived)
     std::printf("pneumo-run: unverified gains (--allow-unverified): %s\n", w.c_str());
 

@@ -29,6 +29,7 @@ RunReport RunSession(Bench* bench, const model::Gains& gains, const std::string&
   (void)c.RunLoop(interrupt);
   RunReport report = c.Finish();
   report.waived = gate.waived;
+  report.proof = gate.proof;
   return report;
 }
 

@@ -71,6 +71,7 @@ struct RunReport {
   TrackingMetrics metrics;
   model::RigLog log;           // pneumo.log/1 with metadata and y_ref, up to the last sample
   std::vector<std::string> waived;  // what --allow-unverified let through (from the gate)
+  std::string proof;                // what the certificate proves, in words (from the gate)
   // "completed", "interrupted at t = 1.204 s" or "safety stop at t = 2.100 s: pressure below
   // the limit (61234 Pa)".
   std::string StopMessage() const;
