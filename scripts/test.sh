@@ -14,7 +14,9 @@ bash scripts/install-deps.sh
 echo "== Release build and tests"
 bash scripts/build.sh build
 run_ctest build
+# The sanitizer build leaves out the whole-box tuning tests (tests/tune_slow, ~10^5 closed
+# loops): tune's code is sanitized through the short cases of tests/tune.
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
 bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPNEUMO_SANITIZE=ON \
-  -DPNEUMO_BUILD_BENCHMARKS=OFF
+  -DPNEUMO_BUILD_BENCHMARKS=OFF -DPNEUMO_SLOW_TESTS=OFF
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 run_ctest build-asan
