@@ -73,8 +73,8 @@ int RunCheckGains(const CheckArgs& a) {
                 c.u_peak_V, c.min_B0, g.alpha_M, g.alpha_M / c.min_B0, c.u_peak_V / g.u_max_V);
   std::printf("%s\n", c.holds ? "the conditions hold: gains certified on this domain and box"
                               : "the conditions do NOT hold");
-  std::printf("what %s says:\n  ", a.gains_path.c_str());
-  PrintProvenAndShown(gains);
+  std::printf("what %s says:\n", a.gains_path.c_str());
+  PrintProvenAndShown(gains, "  ");
   return c.holds ? 0 : 1;
 }
 

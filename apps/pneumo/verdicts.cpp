@@ -10,7 +10,7 @@ std::string Proven(const nlohmann::json& c) {
   if (!c.is_object()) return "no certificate in the file";
   if (!c.value("holds", false)) {
     const double f = c.value("box_fraction", 0.0);
-    return f > 0.0 ? "the certificate does not hold" : "nowhere: eq. 18 fails for these gains even on the nominal model";
+    return f > 0.0 ? "the certificate does not hold" : "nowhere: eq. 18 or |u| <= u_max fails for these gains even on the nominal model";
   }
   char text[120];
   std::snprintf(text, sizeof text, "on %.3g of the box (box_fraction), over the certificate's domain",
@@ -31,9 +31,9 @@ std::string Shown(const nlohmann::json& v) {
 
 }  // namespace
 
-void PrintProvenAndShown(const model::Gains& gains) {
-  std::printf("proven (eq. 18, certified bounds): %s\n", Proven(gains.certificate).c_str());
-  std::printf("shown (Monte Carlo of the sampled plant): %s\n", Shown(gains.validation).c_str());
+void PrintProvenAndShown(const model::Gains& gains, const char* indent) {
+  std::printf("%sproven (eq. 18, certified bounds): %s\n", indent, Proven(gains.certificate).c_str());
+  std::printf("%sshown (Monte Carlo of the sampled plant): %s\n", indent, Shown(gains.validation).c_str());
 }
 
 }  // namespace pneumo::apps

@@ -6,6 +6,6 @@
 
 namespace pneumo::apps {
 
-void PrintProvenAndShown(const model::Gains& gains);
+void PrintProvenAndShown(const model::Gains& gains, const char* indent = "");
 
 }  // namespace pneumo::apps
