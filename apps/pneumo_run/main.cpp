@@ -202,9 +202,9 @@ int main(int argc, char** argv) {
                "written in the log as 'unverified: true'");
   app.footer(
       "Examples:\n"
-      "  pneumo-run data/gains.json --bench sim --log run.csv\n"
+      "  pneumo-run out/pipeline/gains.json --bench sim --log run.csv\n"
       "  pneumo-rig serve --port 5555 &\n"
-      "  pneumo-run data/gains.json --bench udp://127.0.0.1:5555 --rt --log run.csv");
+      "  pneumo-run out/pipeline/gains.json --bench udp://127.0.0.1:5555 --rt --log run.csv");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
