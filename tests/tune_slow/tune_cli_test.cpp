@@ -74,5 +74,60 @@ TEST(TuneCli, ProvenButNotShownGainsAreRefusedByTheBench) {
   EXPECT_THAT(r.out, HasSubstr("/validation/passed is false"));
 }
 
+// A spec no gains can meet (0.1 mm): the tuning says so, with the largest box fraction on which
+// its gains pass and the worst run with the rule that binds; --json carries the same.
+TEST(TuneCli, WhenNoGainsPassItSaysWhereTheyDoAndWhatBinds) {
+  const auto dir = test::FreshTestDir("pneumo_tune_cli_fail");
+  const std::string spec = (dir / "spec.json").string(), gains = (dir / "gains.json").string();
+  {
+    std::ofstream f(spec);
+    f << R"({"schema": "pneumo.spec/1", "rules": [
+             {"name": "tight", "metric": "max_error_m", "max": 0.0001}]})";
+  }
+  const std::string base = kPneumo + " tune " + kData + "/identified_model.json --box " + kData +
+                           "/identified_box.json --spec " + spec + " --budget 1500 --runs 20 -o " + gains;
+  const Output t = RunCommand(base);
+  ASSERT_EQ(t.exit_code, 1) << t.out;
+  EXPECT_THAT(t.out, HasSubstr("no tuned gains pass over the whole box: they pass on"));
+  EXPECT_THAT(t.out, HasSubstr("the rule that binds is tight"));
+  const model::Gains g = model::ReadGains(gains);  // written either way, with the failure
+  EXPECT_FALSE(g.validation.at("passed").get<bool>());
+  const nlohmann::json& f = g.tuning.at("failure");
+  EXPECT_EQ(f.at("binding_rule"), "tight");
+  EXPECT_GT(f.at("worst_excess").get<double>(), 1.0);
+  const double fraction = f.at("passing_box_fraction").get<double>();
+  EXPECT_GE(fraction, 0.0);
+  EXPECT_LT(fraction, 1.0);
+  EXPECT_LE(g.tuning.at("simulations").get<std::size_t>(), 1500u + 153u);
+
+  const Output j = RunCommand(base + " --json");
+  ASSERT_EQ(j.exit_code, 1) << j.out;
+  const nlohmann::json out = nlohmann::json::parse(j.out.substr(j.out.find('{')));
+  EXPECT_FALSE(out.at("validation_passed").get<bool>());
+  EXPECT_EQ(out.at("controller").at("alpha_m"), g.controller.alpha_m);  // deterministic
+  EXPECT_EQ(out.at("tuning").at("failure").at("binding_rule"), "tight");
+}
+
+// The main job's chain on the paper's trajectory, as a user runs it: identify -> synthesize (no
+// gains exist there) -> tune -> validate over the identified box with a 15-50 kg envelope.
+TEST(PipelineCli, PaperTrajectoryPassesOverTheWholeBoxAndTheEnvelope) {
+  const auto dir = test::FreshTestDir("pneumo_pipeline_paper");
+  const Output p = RunCommand(kPneumo + " pipeline " + kData + "/logs/tracking_17kg.csv " + kData +
+                              "/logs/tracking_27kg.csv --initial " + kData + "/nominal_model.json --flow " +
+                              kData + "/flow_bench_P.csv " + kData + "/flow_bench_N.csv --mass-range 15:50 -o " +
+                              dir.string());
+  EXPECT_EQ(p.exit_code, 0) << p.out;
+  EXPECT_THAT(p.out, HasSubstr("pipeline: PASS"));
+  const model::Gains g = model::ReadGains((dir / "gains.json").string());
+  EXPECT_TRUE(g.validation.at("passed").get<bool>());
+  EXPECT_EQ(g.validation.at("runs").get<std::size_t>(), 1129u);
+  const model::UncertaintyBox validated = model::ReadBox((dir / "envelope_box.json").string());
+  EXPECT_NEAR(g.model.mechanics.mass_kg * (1 - validated.mass_rel), 15.0, 1e-9);
+  EXPECT_NEAR(g.model.mechanics.mass_kg * (1 + validated.mass_rel), 50.0, 1e-9);
+  const model::UncertaintyBox identified = model::ReadBox((dir / "box.json").string());
+  EXPECT_EQ(validated.dry_friction_rel, identified.dry_friction_rel);  // the rest as identified
+  EXPECT_EQ(validated.phi_rel, identified.phi_rel);
+}
+
 }  // namespace
 }  // namespace pneumo::tune
