@@ -1,5 +1,5 @@
-// pneumo pipeline: identify -> synthesize -> validate, with the files of formats.md between the
-// steps, each step the very function its own command runs.
+// pneumo pipeline: identify -> synthesize -> tune -> validate, with the files of formats.md between
+// the steps, each step the very function its own command runs.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -82,7 +82,9 @@ int RunPipeline(const PipelineArgs& a) {
   tu.seed = a.seed;
   tu.threads = a.threads;
   tu.output_path = gains_path;
-  tu.command_line = "pneumo pipeline (tune step)";
+  tu.command_line = "pneumo pipeline (tune step: pneumo tune " + model_path + " --box " + whole_box +
+                    (a.trajectory_path.empty() ? "" : " --trajectory " + a.trajectory_path) +
+                    (a.mass_range.empty() ? "" : " --mass-range " + a.mass_range) + ")";
   (void)RunTune(tu);
 
   // The validation's box as a file, so that the report can be regenerated: the whole box with
@@ -149,9 +151,11 @@ Command AddPipelineCommand(CLI::App* app) {
   cmd->add_option("--plant", a->plant, "validation plant")->check(CLI::IsMember({"model", "rig"}));
   cmd->add_option("--spec", a->spec_path, "pneumo.spec/1 pass rule (default: data/spec_default.json's)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--runs", a->runs, "random Monte Carlo runs (plus nominal and corners)")->capture_default_str();
+  cmd->add_option("--runs", a->runs, "random Monte Carlo runs (plus nominal and corners)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}))->capture_default_str();
   cmd->add_option("--mass-range", a->mass_range, "payload envelope LO:HI in kg: widens the box's mass bound");
-  cmd->add_option("--budget", a->budget, "closed-loop simulations of tune's search")->capture_default_str();
+  cmd->add_option("--budget", a->budget, "closed-loop simulations of tune's search")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))->capture_default_str();
   cmd->add_option("--seed", a->seed, "Monte Carlo seed");
   cmd->add_option("--threads", a->threads, "threads (0: all cores)");
   return {cmd, [a] { return RunPipeline(*a); }};

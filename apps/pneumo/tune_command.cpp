@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "stage_commands.hpp"
 #include "verdicts.hpp"
+#include "pneumo/model/atomic_file.hpp"
 #include "pneumo/model/errors.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/rig/rig_params.hpp"
@@ -26,15 +27,6 @@
 
 namespace pneumo::apps {
 namespace {
-
-// An output goes into an existing directory: checked before any work, so that nothing is lost.
-void CheckOutputPath(const std::string& path) {
-  const std::filesystem::path p(path);
-  const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : ".";
-  if (!std::filesystem::is_directory(dir))
-    throw std::invalid_argument(path + ": the directory " + dir.string() + " does not exist");
-  if (std::filesystem::is_directory(p)) throw std::invalid_argument(path + ": is a directory");
-}
 
 int Threads(int requested) {
   return requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -77,6 +69,7 @@ int RunTune(const TuneArgs& a) {
   model::Model nominal = model::ReadModel(a.model_path);
   model::UncertaintyBox box = model::ReadBox(a.box_path);
   const model::UncertaintyBox identified_box = box;
+  const double identified_mass_kg = nominal.mechanics.mass_kg;  // the box is relative to it
   const model::Trajectory trajectory = a.trajectory_path.empty()
                                            ? model::PaperTrajectory(nominal.geometry.stroke_m)
                                            : model::ReadTrajectory(a.trajectory_path);
@@ -84,7 +77,7 @@ int RunTune(const TuneArgs& a) {
   std::optional<model::ControllerSettings> start;
   if (!a.start_path.empty()) start = model::ReadGains(a.start_path).controller;
   const rig::RigParams rig = a.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(a.rig_path);
-  CheckOutputPath(a.output_path);
+  model::CheckWritable(a.output_path);  // before minutes of work, not after
   std::optional<tune::MassRange> envelope;
   if (!a.mass_range.empty()) {
     envelope = tune::ParseMassRange(a.mass_range);
@@ -177,6 +170,8 @@ int RunTune(const TuneArgs& a) {
        {{"mass_range_kg", envelope ? tune::ToJson(*envelope) : nlohmann::json(nullptr)},
         {"true_mass_range_kg", tune::ToJson(masses)},
         {"identified_box", model::ToJson(identified_box)},
+        {"identified_mass_kg", identified_mass_kg},
+        {"nominal_mass_kg", nominal.mechanics.mass_kg},
         {"box", model::ToJson(box)},
         {"trajectory", model::ToJson(trajectory)}}}};
   if (t.start_objective) gains.tuning["start_objective"] = *t.start_objective;
@@ -257,11 +252,22 @@ Command AddTuneCommand(CLI::App* app) {
   cmd->add_flag("--json", a->json, "print one JSON object instead of text");
   cmd->add_option("-o,--output", a->output_path, "pneumo.gains/1 to write")->required();
   return {cmd, [a] {
-            a->command_line = "pneumo tune " + a->model_path + " --box " + a->box_path;
-            if (!a->trajectory_path.empty()) a->command_line += " --trajectory " + a->trajectory_path;
-            if (!a->mass_range.empty()) a->command_line += " --mass-range " + a->mass_range;
-            a->command_line += " --plant " + a->plant + " --seed " + std::to_string(a->seed) +
-                               " -o " + a->output_path;
+            // The command as a user would type it again, every flag that changes the result.
+            std::string& c = a->command_line;
+            c = "pneumo tune " + a->model_path + " --box " + a->box_path;
+            const auto flag = [&c](const char* name, const std::string& value) {
+              if (!value.empty()) c += std::string(" ") + name + " " + value;
+            };
+            flag("--trajectory", a->trajectory_path);
+            flag("--spec", a->spec_path);
+            flag("--mass-range", a->mass_range);
+            flag("--start", a->start_path);
+            flag("--rig", a->rig_path);
+            c += " --plant " + a->plant + " --domain " + a->domain + " --budget " + std::to_string(a->budget) +
+                 " --runs " + std::to_string(a->runs) + " --seed " + std::to_string(a->seed);
+            char numbers[80];
+            std::snprintf(numbers, sizeof numbers, " --sample-time %.9g --u-max %.9g", a->sample_time_s, a->u_max_V);
+            c += numbers + std::string(" -o ") + a->output_path;
             return RunTune(*a);
           }};
 }

@@ -9,12 +9,12 @@ namespace {
 std::string Proven(const nlohmann::json& c) {
   if (!c.is_object()) return "no certificate in the file";
   if (!c.value("holds", false)) {
-    const double f = c.value("box_fraction", 0.0);
+    const double f = c.value("box_fraction", 1.0);
     return f > 0.0 ? "the certificate does not hold" : "nowhere: eq. 18 or |u| <= u_max fails for these gains even on the nominal model";
   }
   char text[120];
   std::snprintf(text, sizeof text, "on %.3g of the box (box_fraction), over the certificate's domain",
-                c.value("box_fraction", 0.0));
+                c.value("box_fraction", 1.0));  // formats.md: absent means the whole box
   return text;
 }
 

@@ -16,8 +16,10 @@ Gains GainsFromJson(const nlohmann::json& j, const std::string& name) {
   g.controller.alpha_m = controller.Positive("alpha_m");
   g.controller.alpha_M = controller.Positive("alpha_M");
   g.controller.lambda_per_s = controller.Positive("lambda_per_s");
-  g.controller.sample_time_s = controller.Positive("sample_time_s");
-  g.controller.u_max_V = controller.Positive("u_max_V");
+  // What a pneumatic servo loop can mean: 0.1 ms to 1 s per sample (1e-9 s would make a
+  // simulation run forever, 1e300 s one sample), inputs up to 1 kV.
+  g.controller.sample_time_s = controller.InRange("sample_time_s", 1e-4, 1.0);
+  g.controller.u_max_V = controller.InRange("u_max_V", 1e-3, 1000.0);
   g.model = ModelFromJson(root.Object("model").value(), name, "/model");
   g.certificate = root.Verbatim("certificate");
   g.validation = root.Verbatim("validation");

@@ -125,7 +125,7 @@ GateResult CheckGains(const model::Gains& gains, const std::string& name,
   GateResult result;
   const std::string certificate = CertificateProblem(gains, &result.proof);
   const std::string validation = ValidationProblem(gains);
-  result.verified = certificate.empty() && validation.empty();
+  result.accepted = certificate.empty() && validation.empty();
   for (const std::string& problem : {certificate, validation}) {
     if (problem.empty()) continue;
     if (!options.allow_unverified) Refuse(name, problem + " (--allow-unverified runs it anyway)");

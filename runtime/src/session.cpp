@@ -12,7 +12,7 @@ RunReport RunSession(Bench* bench, const model::Gains& gains, const std::string&
   const GateResult gate = CheckGains(gains, name, options.gate);
   ControllerOptions controller = options.controller;
   controller.limits = options.use_custom_limits ? options.limits : DefaultSafetyLimits(gains.model);
-  controller.unverified = !gate.verified;
+  controller.unverified = !gate.accepted;
   controller.gains_name = name;
   Controller c(bench, gains, trajectory, controller);
   c.Prepare();

@@ -460,6 +460,19 @@ TEST(GainsJson, ReportsTheEmbeddedModelsPath) {
   EXPECT_THAT([&] { GainsFromJson(j, "gains.json"); }, Throws("gains.json: /model: missing"));
 }
 
+TEST(GainsJson, RefusesASampleTimeNoServoLoopCanMean) {
+  // 1e-9 s made simulate and validate run forever; 1e300 s ran one sample and reported zeros.
+  for (double Ts : {1e-9, 1e300}) {
+    json j = ExampleGains();
+    j["controller"]["sample_time_s"] = Ts;
+    EXPECT_THAT([&] { GainsFromJson(j, "gains.json"); },
+                Throws("gains.json: /controller/sample_time_s: must be in [1e-04, 1]"));
+  }
+  json j = ExampleGains();
+  j["controller"]["u_max_V"] = 1e300;
+  EXPECT_THAT([&] { GainsFromJson(j, "gains.json"); }, Throws("gains.json: /controller/u_max_V: must be in"));
+}
+
 TEST(GainsJson, RejectsAnotherLaw) {
   json j = ExampleGains();
   j["controller"]["law"] = "super-twisting";
@@ -471,8 +484,10 @@ TEST(GainsJson, RejectsNonPositiveControllerSettings) {
   for (const char* key : {"alpha_m", "alpha_M", "lambda_per_s", "sample_time_s", "u_max_V"}) {
     json j = ExampleGains();
     j["controller"][key] = 0.0;
+    // The gains must be positive; the sample time and the input limit have physical ranges.
+    const bool ranged = std::string(key) == "sample_time_s" || std::string(key) == "u_max_V";
     EXPECT_THAT([&] { GainsFromJson(j, "gains.json"); },
-                Throws("gains.json: /controller/" + std::string(key) + ": must be > 0"));
+                Throws("gains.json: /controller/" + std::string(key) + (ranged ? ": must be in [" : ": must be > 0")));
     j["controller"].erase(key);
     EXPECT_THAT([&] { GainsFromJson(j, "gains.json"); },
                 Throws("gains.json: /controller/" + std::string(key) + ": missing"));
@@ -612,6 +627,25 @@ TEST_F(JsonFiles, RejectsAnEmptyFile) {
 TEST_F(JsonFiles, RejectsATruncatedFile) {
   const std::string path = Write("cut.json", ToJson(UncertaintyBox{}).dump(2).substr(0, 40));
   EXPECT_THAT([&] { ReadBox(path); }, Throws(path, "invalid JSON"));
+}
+
+TEST_F(JsonFiles, RefusesAKeyGivenTwiceNamingIt) {
+  // The last would silently win: a typo-free file cannot mean both.
+  const std::string path = Write("gains.json", R"({"schema": "pneumo.gains/1",
+      "controller": {"law": "twisting", "alpha_m": -1, "alpha_m": 20}})");
+  EXPECT_THAT([&] { ReadJsonFile(path); }, Throws(path + ": /controller/alpha_m", "appears twice"));
+  // The same key in two objects is fine.
+  EXPECT_NO_THROW(ReadJsonFile(Write("ok.json", R"({"a": {"x": 1}, "b": {"x": 2}, "c": [{"x": 1}, {"x": 2}]})")));
+}
+
+TEST_F(JsonFiles, RefusesNestingDeeperThanAnyPneumoFileWithoutCrashing) {
+  // 200 000 levels: the parse stops at kMaxJsonDepth, long before the stack could overflow.
+  const std::string deep = std::string(200000, '[') + std::string(200000, ']');
+  const std::string path = Write("deep.json", R"({"fit": )" + deep + "}");
+  EXPECT_THAT([&] { ReadJsonFile(path); }, Throws(path, "nested deeper than 64 levels"));
+  // kMaxJsonDepth - 1 levels of arrays inside the top object still parse.
+  const std::string ok = std::string(kMaxJsonDepth - 1, '[') + std::string(kMaxJsonDepth - 1, ']');
+  EXPECT_NO_THROW(ReadJsonFile(Write("ok.json", R"({"fit": )" + ok + "}")));
 }
 
 TEST_F(JsonFiles, NamesAnUnreadablePath) {

@@ -27,7 +27,7 @@ std::string Refusal(const model::Gains& g, double bench_sample_time_s = 0.004,
 
 TEST(GainsGate, AcceptsCertifiedAndValidatedGains) {
   const GateResult r = CheckGains(test::CertifiedGains(), "gains.json", 0.004, {});
-  EXPECT_TRUE(r.verified);
+  EXPECT_TRUE(r.accepted);
   EXPECT_TRUE(r.waived.empty());
 }
 
@@ -54,7 +54,7 @@ TEST(GainsGate, RunsValidatedGainsWithoutAProofAndSaysSo) {
   model::Gains g = test::CertifiedGains();
   g.certificate["holds"] = false;  // tuned gains: shown to pass, proven nowhere
   const GateResult r = CheckGains(g, "gains.json", 0.004, {});
-  EXPECT_TRUE(r.verified);
+  EXPECT_TRUE(r.accepted);
   EXPECT_THAT(r.proof, HasSubstr("not proven"));
   g.certificate["holds"] = true;
   g.certificate["box_fraction"] = 0.25;
@@ -86,7 +86,7 @@ TEST(GainsGate, RefusesAnUnusableLawAndNonFiniteValues) {
 TEST(GainsGate, AllowUnverifiedLetsHandTunedGainsThroughAndSaysWhat) {
   const GateResult r =
       CheckGains(test::HandTunedGains(), "gains.json", 0.004, {.allow_unverified = true});
-  EXPECT_FALSE(r.verified);
+  EXPECT_FALSE(r.accepted);
   ASSERT_EQ(r.waived.size(), 2u);
   EXPECT_THAT(r.waived[0], HasSubstr("/certificate: missing"));
   // ...but not another sample time.

@@ -77,13 +77,51 @@ TEST(Tune, StaysInItsBoundsAndBudgetAndReportsTheObjectiveOfItsGains) {
   EXPECT_LE(r.simulations, o.budget + r.scenarios.size());  // + the final evaluation
   EXPECT_FALSE(r.stop_reason.empty());
   ASSERT_FALSE(r.rounds.empty());
-  // What it reports is what its gains do on its final set, and never worse than the start.
+  // What it reports is what its gains do on its final set; the start's J is its exact J.
   const Evaluation check = Evaluate(base, r.gains, r.scenarios, o.spec, 1);
   EXPECT_EQ(check.objective, r.final.objective);
   ASSERT_TRUE(r.start_objective.has_value());
   const auto initial = InitialScenarios(base.box, 2, validate::SampleSeed(o.seed, 0x74756e65));
   EXPECT_EQ(*r.start_objective, Evaluate(base, *o.start, initial, o.spec, 1).objective);
-  EXPECT_LE(r.rounds.front().objective, *r.start_objective);
+}
+
+// The cutting plane: a set that knows only the nominal plant meets a spec that the box's heavy
+// corners break; the falsifier must find such a plant, and what it adds must break the spec when
+// run again on its own.
+TEST(TuneFalsify, FindsWhatTheSetDoesNotKnowAndOnlyThat) {
+  validate::Scenario base = ShortScenario();
+  base.box = model::UncertaintyBox{};  // Table I: mass +-50 %
+  const model::ControllerSettings g{"twisting", 15.0, 60.0, 20.0, 0.004, 10.0};
+  validate::Scenario s = base;
+  s.gains.controller = g;
+  model::TwistingLaw law(s.gains);
+  validate::ClosedLoopSimulator sim(s.trajectory, s.metrics);
+  const auto all = InitialScenarios(base.box, 0, 3);
+  const double nominal = validate::RunPoint(s, all[0].perturbation, all[0].sensor_seed, &sim, &law).metrics.max_error_m;
+  double worst_corner = 0.0;
+  for (std::size_t i = 1; i < all.size(); ++i)
+    worst_corner = std::max(worst_corner,
+                            validate::RunPoint(s, all[i].perturbation, all[i].sensor_seed, &sim, &law).metrics.max_error_m);
+  ASSERT_GT(worst_corner, 1.2 * nominal);  // the box matters for this trajectory
+  TuneOptions o;
+  o.spec.rules = {{"max_tracking_error", "max_error_m", std::nullopt, 0.5 * (nominal + worst_corner), ""}};
+  o.threads = 2;
+  o.falsify_batch = 32;
+  o.falsify_budget = 40;
+  const std::vector<validate::Sample> nominal_only = {all[0]};
+  const double set_objective = nominal / *o.spec.rules[0].max;
+  ASSERT_LT(set_objective, 1.0);
+  const Falsified f = Falsify(base, g, nominal_only, set_objective, o, 0, 1000);
+  ASSERT_FALSE(f.added.empty());
+  EXPECT_GT(f.score, 1.0);
+  for (const validate::Sample& a : f.added) {
+    const double e = validate::RunPoint(s, a.perturbation, a.sensor_seed, &sim, &law).metrics.max_error_m;
+    EXPECT_GT(e, *o.spec.rules[0].max);
+  }
+  EXPECT_LE(f.simulations, 1000u);
+  // With a limit above anything the box does, nothing joins.
+  o.spec.rules[0].max = 10.0 * worst_corner;
+  EXPECT_TRUE(Falsify(base, g, nominal_only, nominal / *o.spec.rules[0].max, o, 0, 1000).added.empty());
 }
 
 TEST(Tune, RefusesUnusableOptions) {

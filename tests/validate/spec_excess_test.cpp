@@ -16,6 +16,7 @@ TEST(RuleExcess, IsTheValueInUnitsOfItsLimit) {
   EXPECT_DOUBLE_EQ(RuleExcess(MaxRule(0.003), 0.006), 2.0);
   EXPECT_DOUBLE_EQ(RuleExcess(MinRule(0.9), 0.45), 2.0);   // half the required fraction
   EXPECT_DOUBLE_EQ(RuleExcess(MinRule(0.9), 0.9), 1.0);    // on the limit: met, excess 1
+  EXPECT_TRUE(std::isinf(RuleExcess(MinRule(0.9), 0.0)));  // worse than any positive value
   Rule both = MaxRule(2.0);
   both.min = 1.0;
   EXPECT_DOUBLE_EQ(RuleExcess(both, 0.5), 2.0);            // below min: min / value

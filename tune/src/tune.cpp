@@ -46,24 +46,32 @@ struct Search {
   std::size_t simulations{0};
   std::size_t evaluations{0};
   bool budget_spent{false};
+  bool has_best{false};            // best_x was evaluated on the set as it is now
   double best{INFINITY};
   X best_x{};
   Evaluation best_eval;
+  std::size_t best_set_size{};     // the set only grows: its size says whether best is current
 
   double Run(const double* x) {
+    // NLopt starts a local search at the incumbent: its value on this very set is known.
+    if (has_best && best_set_size == set->size() && std::equal(x, x + 3, best_x.begin()))
+      return std::min(best, 1e6);
     if (simulations + set->size() > options->budget) {
       budget_spent = true;
       if (current) nlopt_force_stop(current);
-      return best;
+      return has_best ? std::min(best, 1e6) : 1e6;
     }
     const model::ControllerSettings g = FromX(base->gains.controller, x);
     const Evaluation e = Evaluate(*base, g, *set, options->spec, options->threads);
     simulations += set->size();
     ++evaluations;
-    if (e.objective < best) {
+    // The first evaluation is the incumbent whatever its value (+inf for a non-finite metric).
+    if (!has_best || e.objective < best) {
+      has_best = true;
       best = e.objective;
       std::copy(x, x + 3, best_x.begin());
       best_eval = e;
+      best_set_size = set->size();
     }
     return std::min(e.objective, 1e6);  // a NaN metric is +inf: the optimizer needs a number
   }
@@ -107,6 +115,61 @@ void Say(const TuneOptions& o, const char* format, auto... args) {
 
 }  // namespace
 
+Falsified Falsify(const validate::Scenario& base, const model::ControllerSettings& gains,
+                   const std::vector<validate::Sample>& set, double set_objective,
+                   const TuneOptions& options, std::size_t round, std::size_t budget) {
+  Falsified out;
+  validate::Scenario current = base;
+  current.gains.controller = gains;
+  current.gains.certificate = nullptr;
+  current.gains.validation = nullptr;
+  current.metrics.sliding_band_m_s = options.spec.sliding_band_m_s;
+  validate::MonteCarloOptions mc;
+  mc.threads = std::max(1, options.threads);
+  std::vector<validate::Sample> batch;
+  if (options.falsify_batch > 0) {
+    const validate::SamplePlan plan(base.box, {options.falsify_batch,
+                                               validate::SampleSeed(options.seed, 0x66616c73 + round),
+                                               validate::SamplingMethod::kLatinHypercube, false});
+    for (std::size_t i = 1; i < plan.size(); ++i) batch.push_back(plan.At(i));
+  }
+  std::vector<validate::RunRecord> runs = validate::RunSamples(current, set, mc).runs;
+  const std::vector<validate::RunRecord> batch_runs = validate::RunSamples(current, batch, mc).runs;
+  runs.insert(runs.end(), batch_runs.begin(), batch_runs.end());
+  out.simulations = runs.size();
+  out.batch = batch_runs.size();
+  if (runs.empty()) return out;
+  const auto score = [&options](const validate::RunResult& run) {
+    return validate::WorstRuleExcess(options.spec, run).excess;
+  };
+  validate::FalsifyOptions fo;
+  fo.budget = std::min(options.falsify_budget, std::max<std::size_t>(1, budget - std::min(budget, runs.size())));
+  fo.seed = options.seed + round;
+  fo.score = score;
+  const validate::FalsifyResult w = validate::FindWorstCase(current, runs, options.spec, fo);
+  out.simulations += w.simulations;
+  out.searched = w.simulations;
+  // What joins the set: the batch's worst run and the search's point, when each breaks the
+  // spec and is worse than the set already knows.
+  const auto joins = [&](double excess) { return excess > 1.0 && excess > set_objective * (1.0 + 1e-9); };
+  std::size_t worst_batch = 0;
+  for (std::size_t i = 1; i < batch_runs.size(); ++i)
+    if (score(batch_runs[i].result) > score(batch_runs[worst_batch].result)) worst_batch = i;
+  const double batch_score = batch_runs.empty() ? -INFINITY : score(batch_runs[worst_batch].result);
+  if (joins(batch_score)) out.added.push_back(batch_runs[worst_batch].sample);
+  // The search starts from the worst run: only a point beyond it is new.
+  if (joins(w.score) && w.score > batch_score) {
+    validate::Sample s;
+    s.kind = validate::SampleKind::kRandom;
+    s.perturbation = w.worst;
+    s.sensor_seed = w.sensor_seed;
+    out.added.push_back(s);
+  }
+  out.score = std::max(w.score, batch_score);
+  out.point = w.score >= batch_score ? w.worst : batch_runs[worst_batch].sample.perturbation;
+  return out;
+}
+
 TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
   const GainBounds& b = options.bounds;
   if (options.spec.rules.empty()) throw std::invalid_argument("tune: the spec has no rules");
@@ -114,6 +177,8 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
         b.ratio_min < b.ratio_max && 0 < b.lambda_min_per_s && b.lambda_min_per_s < b.lambda_max_per_s))
     throw std::invalid_argument("tune: gain bounds must satisfy 0 < min < max and alpha_M / alpha_m > 1");
   if (options.threads < 1) throw std::invalid_argument("tune: threads must be >= 1");
+  if (options.max_rounds < 1 || (options.global_evaluations < 1 && !options.start))
+    throw std::invalid_argument("tune: needs at least one round and a global search or a start");
   const auto started = std::chrono::steady_clock::now();
 
   validate::Scenario base = base_in;
@@ -133,8 +198,8 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
                 .best_x = {}, .best_eval = {}};
 
   if (options.start) {
-    // The start as given (not through exp(log(.)), which moves it by an ulp); it becomes the
-    // incumbent when it lies inside the search box.
+    // The start evaluated as given (not through exp(log(.)), which moves it by an ulp), so that
+    // start_objective is its exact J; it becomes the incumbent when it lies inside the search box.
     model::ControllerSettings g = *options.start;
     g.sample_time_s = base.gains.controller.sample_time_s;
     g.u_max_V = base.gains.controller.u_max_V;
@@ -143,7 +208,11 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
     ++search.evaluations;
     out.start_objective = e.objective;
     const X x = ToX(g);
-    if (x == Clamp(x, lo, hi)) search.best = e.objective, search.best_x = x, search.best_eval = e;
+    if (x == Clamp(x, lo, hi)) {
+      search.has_best = true;
+      search.best = e.objective, search.best_x = x, search.best_eval = e;
+      search.best_set_size = out.scenarios.size();
+    }
     Say(options, "start alpha_m %.4g, alpha_M %.4g, lambda %.4g: J = %.4g over %zu scenarios",
         g.alpha_m, g.alpha_M, g.lambda_per_s, e.objective, out.scenarios.size());
   }
@@ -154,19 +223,19 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
     if (round_index > 0) {
       const X incumbent = search.best_x;
       const double previous = search.best;
-      search.best = INFINITY;
+      search.has_best = false;
       search.Run(incumbent.data());
-      if (!std::isfinite(search.best)) {  // no budget left to re-evaluate it
-        search.best = previous;
+      if (!search.has_best) {  // no budget left to re-evaluate it
+        search.has_best = true, search.best = previous;
         break;
       }
     } else {
       const X center{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
-      Optimize(NLOPT_GN_DIRECT_L, &search, std::isfinite(search.best) ? search.best_x : center,
-               lo, hi, options.global_evaluations);
+      Optimize(NLOPT_GN_DIRECT_L, &search, search.has_best ? search.best_x : center, lo, hi,
+               options.global_evaluations);
     }
+    if (!search.has_best) break;  // not one evaluation fitted the budget
     Optimize(NLOPT_LN_SBPLX, &search, search.best_x, lo, hi, options.local_evaluations);
-    if (!std::isfinite(search.best)) break;  // not one evaluation fitted the budget
 
     Round r;
     r.gains = FromX(base.gains.controller, search.best_x.data());
@@ -186,59 +255,22 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
       out.rounds.push_back(r);
       break;
     }
-    validate::Scenario current = base;
-    current.gains.controller = r.gains;
-    validate::MonteCarloOptions mc;
-    mc.threads = options.threads;
-    std::vector<validate::Sample> batch;
-    if (options.falsify_batch > 0) {
-      const validate::SamplePlan plan(base.box, {options.falsify_batch,
-                                                 validate::SampleSeed(options.seed, 0x66616c73 + round_index),
-                                                 validate::SamplingMethod::kLatinHypercube, false});
-      for (std::size_t i = 1; i < plan.size(); ++i) batch.push_back(plan.At(i));
-    }
-    std::vector<validate::RunRecord> runs = validate::RunSamples(current, out.scenarios, mc).runs;
-    const std::vector<validate::RunRecord> batch_runs = validate::RunSamples(current, batch, mc).runs;
-    runs.insert(runs.end(), batch_runs.begin(), batch_runs.end());
-    search.simulations += runs.size();
-    const auto score = [&options](const validate::RunResult& run) {
-      return validate::WorstRuleExcess(options.spec, run).excess;
-    };
-    validate::FalsifyOptions fo;
-    fo.budget = std::min(options.falsify_budget, std::max<std::size_t>(1, left - runs.size()));
-    fo.seed = options.seed + round_index;
-    fo.score = score;
-    const validate::FalsifyResult w = validate::FindWorstCase(current, runs, options.spec, fo);
-    search.simulations += w.simulations;
-    // What joins the set: the batch's worst run and the search's point, when each breaks the
-    // spec and is worse than the set already knows.
-    const auto joins = [&](double excess) { return excess > 1.0 && excess > r.objective * (1.0 + 1e-9); };
-    std::vector<validate::Sample> found;
-    std::size_t worst_batch = 0;
-    for (std::size_t i = 1; i < batch_runs.size(); ++i)
-      if (score(batch_runs[i].result) > score(batch_runs[worst_batch].result)) worst_batch = i;
-    if (!batch_runs.empty() && joins(score(batch_runs[worst_batch].result)))
-      found.push_back(batch_runs[worst_batch].sample);
-    if (joins(w.score)) {
-      validate::Sample s;
-      s.kind = validate::SampleKind::kRandom;
-      s.perturbation = w.worst;
-      s.sensor_seed = w.sensor_seed;
-      found.push_back(s);
-    }
-    r.falsifier_score = std::max(w.score, batch_runs.empty() ? 0.0 : score(batch_runs[worst_batch].result));
-    r.falsifier_point = w.worst;
+    const Falsified f = Falsify(base, r.gains, out.scenarios, r.objective, options, round_index, left);
+    search.simulations += f.simulations;
+    r.falsifier_score = f.score;
+    r.falsifier_point = f.point;
+    const std::vector<validate::Sample>& found = f.added;
     r.added = !found.empty();
     r.simulations = search.simulations - before;
     Say(options, "round %zu: falsifier, %zu fresh plants and %zu searched over the whole box: worst J = %.4g%s",
-        round_index + 1, batch_runs.size(), w.simulations, r.falsifier_score,
+        round_index + 1, f.batch, f.searched, r.falsifier_score,
         r.added ? " (breaks the spec: added to the scenarios)" : " (no violation beyond the set's)");
     out.rounds.push_back(r);
     if (!r.added) {
       out.stop_reason = "the falsifier found no point of the box worse than the scenario set and the spec";
       break;
     }
-    for (validate::Sample& s : found) {
+    for (validate::Sample s : found) {
       s.index = out.scenarios.size();
       out.scenarios.push_back(s);
     }
@@ -246,7 +278,7 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
   if (out.stop_reason.empty())
     out.stop_reason = search.budget_spent ? "the simulation budget is spent"
                                           : "the falsifier still breaks the spec after the last round";
-  if (!std::isfinite(search.best))
+  if (!search.has_best)
     throw std::invalid_argument("tune: the budget does not allow one evaluation of " +
                                 std::to_string(out.scenarios.size()) + " scenarios");
   out.gains = FromX(base.gains.controller, search.best_x.data());

@@ -182,7 +182,11 @@ double RuleExcess(const Rule& rule, double value) {
   const double unscaled = Meets(rule, value) ? 0.0 : 2.0;
   double e = 0.0;
   if (rule.max) e = std::max(e, *rule.max > 0.0 ? value / *rule.max : unscaled);
-  if (rule.min) e = std::max(e, *rule.min > 0.0 && value > 0.0 ? *rule.min / value : unscaled);
+  if (rule.min) {
+    // min / value grows without bound as value falls to 0; at or below 0 it is infinite.
+    if (*rule.min > 0.0) e = std::max(e, value > 0.0 ? *rule.min / value : INFINITY);
+    else e = std::max(e, unscaled);
+  }
   return e;
 }
 

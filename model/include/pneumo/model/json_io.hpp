@@ -29,7 +29,11 @@ nlohmann::json ToJson(const Gains& gains);
 Trajectory TrajectoryFromJson(const nlohmann::json& j, const std::string& name);
 nlohmann::json ToJson(const Trajectory& trajectory);
 
-// Parses a file into JSON; FormatError with the line and column on a syntax error.
+// The deepest nesting a pneumo file may have (the deepest pneumo writes is about 6).
+inline constexpr int kMaxJsonDepth = 64;
+
+// Parses a file into JSON; FormatError with the line and column on a syntax error, naming the
+// JSON path of a key that appears twice in one object or of nesting deeper than kMaxJsonDepth.
 nlohmann::json ReadJsonFile(const std::string& path);
 
 Model ReadModel(const std::string& path);

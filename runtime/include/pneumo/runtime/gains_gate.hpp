@@ -20,7 +20,7 @@ struct GateOptions {
 };
 
 struct GateResult {
-  bool verified{};                     // validation passed and the certificate states its proof
+  bool accepted{};                     // validation passed and the certificate states its proof
   std::string proof;                   // what the certificate proves, in words (empty: none)
   std::vector<std::string> waived;     // what --allow-unverified let through, one line each
 };

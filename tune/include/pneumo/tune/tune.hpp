@@ -52,7 +52,8 @@ struct TuneOptions {
   std::size_t falsify_batch{256};      // fresh Latin-hypercube plants of each falsifier round
   std::size_t falsify_budget{600};     // simulations of each falsifier round's NLopt search
   std::size_t max_rounds{4};
-  std::optional<model::ControllerSettings> start;  // evaluated first; the local search may start there
+  // Evaluated first; the incumbent (where a local search may start) when inside the bounds.
+  std::optional<model::ControllerSettings> start;
   std::function<void(const std::string&)> progress;  // one line per event; may be empty
 };
 
@@ -86,8 +87,9 @@ struct TuneResult {
   double wall_time_s{};
 };
 
-// The nominal, the 2^7 corners and `lhs_scenarios` Latin-hypercube points of `box`, with the
-// sensor seeds of validate's SamplePlan for `seed` (the same samples validate would draw first).
+// The nominal, the 2^7 corners and `lhs` Latin-hypercube points of `box`: validate's SamplePlan
+// for (`seed`, `lhs` random runs). Tune passes a seed derived from its own, so that the final
+// validation meets other sensor noise than the gains were tuned on.
 std::vector<validate::Sample> InitialScenarios(const model::UncertaintyBox& box, std::size_t lhs,
                                                std::uint64_t seed);
 
@@ -95,6 +97,19 @@ std::vector<validate::Sample> InitialScenarios(const model::UncertaintyBox& box,
 Evaluation Evaluate(const validate::Scenario& base, const model::ControllerSettings& gains,
                     const std::vector<validate::Sample>& set, const validate::Spec& spec,
                     int threads);
+
+// One falsifier round for `gains` against `set` (whose J is `set_objective`): the fresh batch and
+// the NLopt search, within `budget` simulations (the search gets at least one). `added` holds
+// the plants that join the set, in order: the batch's worst, then the search's point.
+struct Falsified {
+  std::vector<validate::Sample> added;
+  double score{};               // the worst excess found over the whole box
+  model::Perturbation point;    // where
+  std::size_t batch{}, searched{}, simulations{};
+};
+Falsified Falsify(const validate::Scenario& base, const model::ControllerSettings& gains,
+                  const std::vector<validate::Sample>& set, double set_objective,
+                  const TuneOptions& options, std::size_t round, std::size_t budget);
 
 // Throws std::invalid_argument for unusable options (empty spec, bounds out of order).
 TuneResult Tune(const validate::Scenario& base, const TuneOptions& options);
