@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "stage_commands.hpp"
 #include "pneumo/identify/identify.hpp"
@@ -148,7 +149,7 @@ Command AddIdentifyCommand(CLI::App* app) {
   cmd->add_option("--flow-degree", args->flow_degree,
                   "degree of the flow polynomials (default 0: chosen by cross-validation)")
       ->check(CLI::Range(0, 5));
-  cmd->add_option("--segment-length", args->segment_length_s, "multiple-shooting segment [s]")
+  cmd->add_option("--segment-length", args->segment_length_s, "multiple-shooting segment [s]")->check(Finite())
       ->check(CLI::PositiveNumber);
   cmd->add_option("--threads", args->threads, "solver threads")->check(CLI::Range(1, 64));
   cmd->add_option("-o,--output", args->output, "the identified pneumo.model/1")->required();

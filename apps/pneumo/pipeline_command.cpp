@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "stage_commands.hpp"
@@ -151,13 +152,13 @@ Command AddPipelineCommand(CLI::App* app) {
   cmd->add_option("--plant", a->plant, "validation plant")->check(CLI::IsMember({"model", "rig"}));
   cmd->add_option("--spec", a->spec_path, "pneumo.spec/1 pass rule (default: data/spec_default.json's)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--runs", a->runs, "random Monte Carlo runs (plus nominal and corners)")
+  cmd->add_option("--runs", a->runs, "random Monte Carlo runs (plus nominal and corners)")->check(NotNegative())
       ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}))->capture_default_str();
   cmd->add_option("--mass-range", a->mass_range, "payload envelope LO:HI in kg: widens the box's mass bound");
-  cmd->add_option("--budget", a->budget, "closed-loop simulations of tune's search")
+  cmd->add_option("--budget", a->budget, "closed-loop simulations of tune's search")->check(NotNegative())
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))->capture_default_str();
-  cmd->add_option("--seed", a->seed, "Monte Carlo seed");
-  cmd->add_option("--threads", a->threads, "threads (0: all cores)");
+  cmd->add_option("--seed", a->seed, "Monte Carlo seed")->check(NotNegative());
+  cmd->add_option("--threads", a->threads, "threads (0: all cores)")->check(CLI::Range(0, 256));
   return {cmd, [a] { return RunPipeline(*a); }};
 }
 

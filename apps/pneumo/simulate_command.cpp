@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "metrics_output.hpp"
 #include "pneumo/model/json_io.hpp"
@@ -108,10 +109,10 @@ Command AddSimulateCommand(CLI::App* app) {
   cmd->add_option("gains", args->gains_path, "pneumo.gains/1 file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--plant", args->plant, "model: the gains' nominal model; rig: the virtual rig")
       ->check(CLI::IsMember({"model", "rig"}));
-  cmd->add_option("--mass", args->mass_kg, "moving mass of the plant [kg] (default: the model's / rig's)")
+  cmd->add_option("--mass", args->mass_kg, "moving mass of the plant [kg] (default: the model's / rig's)")->check(Positive())
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--ideal-sensors", args->ideal_sensors, "exact state, no noise or quantization");
-  cmd->add_option("--seed", args->seed, "seed of the sensor noise");
+  cmd->add_option("--seed", args->seed, "seed of the sensor noise")->check(NotNegative());
   cmd->add_flag("--json", args->json, "print the metrics as one JSON object");
   cmd->add_option("--log", args->log_path, "write the run as pneumo.log/1 (with y_ref)");
   cmd->add_option("--trajectory", args->trajectory_path, "pneumo.trajectory/1 file (default: the one the gains were validated on, else the paper's)")

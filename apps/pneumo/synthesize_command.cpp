@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "stage_commands.hpp"
 #include "pneumo/model/json_io.hpp"
@@ -101,13 +102,13 @@ Command AddSynthesizeCommand(CLI::App* app) {
   cmd->add_option("--objective", args->objective,
                   "accuracy: (C + K_M alpha_M) tau^2 / lambda; effort: alpha_M")
       ->check(CLI::IsMember({"accuracy", "effort"}));
-  cmd->add_option("--u-max", args->u_max_V, "valve input limit [V]")->check(CLI::PositiveNumber);
-  cmd->add_option("--sample-time", args->sample_time_s, "controller sample time [s]")->check(CLI::PositiveNumber);
-  cmd->add_option("--margin", args->margin, "relative margin on both inequalities of eq. 18")
+  cmd->add_option("--u-max", args->u_max_V, "valve input limit [V]")->check(Positive());
+  cmd->add_option("--sample-time", args->sample_time_s, "controller sample time [s]")->check(Positive());
+  cmd->add_option("--margin", args->margin, "relative margin on both inequalities of eq. 18")->check(Finite())
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--gap", args->gap, "relative gap between certified and reached bounds")
+  cmd->add_option("--gap", args->gap, "relative gap between certified and reached bounds")->check(Finite())
       ->check(CLI::Range(1e-6, 0.5));
-  cmd->add_option("--pressure-margin", args->pressure_margin_Pa, "tube: pressure margin [Pa]")
+  cmd->add_option("--pressure-margin", args->pressure_margin_Pa, "tube: pressure margin [Pa]")->check(Finite())
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--threads", args->threads, "threads of the branch and bound")->check(CLI::Range(1, 64));
   cmd->add_flag("--json", args->json, "print the result as one JSON object");

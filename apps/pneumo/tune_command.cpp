@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "stage_commands.hpp"
 #include "verdicts.hpp"
@@ -237,18 +238,18 @@ Command AddTuneCommand(CLI::App* app) {
   cmd->add_option("--rig", a->rig_path, "pneumo.rig/1 for --plant rig")->check(CLI::ExistingFile);
   cmd->add_option("--mass-range", a->mass_range, "payload envelope LO:HI in kg: widens the box's mass bound");
   cmd->add_option("--start", a->start_path, "pneumo.gains/1 whose gains are evaluated first")->check(CLI::ExistingFile);
-  cmd->add_option("--budget", a->budget, "closed-loop simulations of the search and the falsifier")
+  cmd->add_option("--budget", a->budget, "closed-loop simulations of the search and the falsifier")->check(NotNegative())
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))->capture_default_str();
-  cmd->add_option("--runs", a->runs, "random runs of the final validation (plus nominal and corners)")
+  cmd->add_option("--runs", a->runs, "random runs of the final validation (plus nominal and corners)")->check(NotNegative())
       ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}))->capture_default_str();
-  cmd->add_option("--seed", a->seed, "seed of the scenarios, the falsifier and the validation")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "seed of the scenarios, the falsifier and the validation")->check(NotNegative())->capture_default_str();
   cmd->add_option("--threads", a->threads, "threads (0: all cores); results do not depend on it")
       ->check(CLI::Range(0, 256))->capture_default_str();
   cmd->add_option("--domain", a->domain, "domain of the proof: tube (around the trajectory) or paper")
       ->check(CLI::IsMember({"paper", "tube"}))->capture_default_str();
-  cmd->add_option("--sample-time", a->sample_time_s, "controller sample time [s]")
+  cmd->add_option("--sample-time", a->sample_time_s, "controller sample time [s]")->check(Finite())
       ->check(CLI::Range(1e-4, 0.1))->capture_default_str();
-  cmd->add_option("--u-max", a->u_max_V, "input limit [V]")->check(CLI::Range(0.1, 100.0))->capture_default_str();
+  cmd->add_option("--u-max", a->u_max_V, "input limit [V]")->check(Finite())->check(CLI::Range(0.1, 100.0))->capture_default_str();
   cmd->add_flag("--json", a->json, "print one JSON object instead of text");
   cmd->add_option("-o,--output", a->output_path, "pneumo.gains/1 to write")->required();
   return {cmd, [a] {

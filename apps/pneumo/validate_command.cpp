@@ -8,6 +8,7 @@
 #include <string>
 #include <thread>
 
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "stage_commands.hpp"
 #include "pneumo/model/errors.hpp"
@@ -259,16 +260,17 @@ Command AddValidateCommand(CLI::App* app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--spec", args->spec_path, "pneumo.spec/1 pass rule (default: built in, = data/spec_default.json)")
       ->check(CLI::ExistingFile);
-  auto* runs = cmd->add_option("--runs", args->runs, "random samples, besides the nominal and the 128 corners (default 1000)");
-  auto* seed = cmd->add_option("--seed", args->seed, "master seed: sample i uses a generator seeded from (seed, i)");
+  auto* runs = cmd->add_option("--runs", args->runs, "random samples, besides the nominal and the 128 corners (default 1000)")
+      ->check(NotNegative())->check(CLI::Range(std::size_t{0}, std::size_t{10000000}));
+  auto* seed = cmd->add_option("--seed", args->seed, "master seed: sample i uses a generator seeded from (seed, i)")->check(NotNegative());
   cmd->add_option("--threads", args->threads, "worker threads (default: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
   auto* sampling = cmd->add_option("--sampling", args->sampling, "random samples: lhs (Latin hypercube) or uniform")
       ->check(CLI::IsMember({"lhs", "uniform"}));
   cmd->add_option("--report", args->report_dir, "directory for report.md and the PNG plots (or the replay's files)");
   cmd->add_option("--junit", args->junit_path, "write JUnit XML: one test case per rule");
-  cmd->add_option("--replay", args->replay, "rerun sample K alone; writes its time series and plots");
-  cmd->add_option("--falsify", args->falsify, "worst-case search over the box with this many simulations");
+  cmd->add_option("--replay", args->replay, "rerun sample K alone; writes its time series and plots")->check(NotNegative());
+  cmd->add_option("--falsify", args->falsify, "worst-case search over the box with this many simulations")->check(NotNegative());
   cmd->add_option("--trajectory", args->trajectory_path, "pneumo.trajectory/1 file (default: the certificate's, else the paper's)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--rig", args->rig_path, "pneumo.rig/1 parameters for --plant rig")->check(CLI::ExistingFile);

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <utility>
+#include <vector>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -110,6 +112,30 @@ TEST(Cli, ABadFlagIsExitCodeTwoWithOneLine) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.out, HasSubstr("pneumo: "));
   EXPECT_THAT(r.out, HasSubstr("--plant"));
+}
+
+// NaN passes CLI11's range checks and "-5" wraps into an unsigned option: both are refused before
+// any work, naming the flag and what was wrong.
+TEST(Cli, NonFiniteAndNegativeValuesAreRefusedNamingTheFlag) {
+  const std::string gains = kData + "/gains_hand_tuned.json";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {" simulate " + gains + " --mass nan", "--mass: must be a finite number"},
+      {" simulate " + gains + " --mass -3", "--mass: must be > 0"},
+      {" simulate " + gains + " --seed -1", "--seed: must not be negative"},
+      {" validate " + gains + " --runs -5 --no-write", "--runs: must not be negative"},
+      {" validate " + gains + " --seed -1 --no-write", "--seed: must not be negative"},
+      {" synthesize " + kData + "/nominal_model.json --u-max nan -o x.json", "--u-max: must be a finite number"},
+      {" synthesize " + kData + "/nominal_model.json --gap inf -o x.json", "--gap: must be a finite number"},
+      {" tune " + kData + "/identified_model.json --box " + kData + "/identified_box.json --sample-time nan -o x.json",
+       "--sample-time: must be a finite number"},
+      {" tune " + kData + "/identified_model.json --box " + kData + "/identified_box.json --budget -5 -o x.json",
+       "--budget: must not be negative"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Output r = RunCommand(kPneumo + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.out;
+    EXPECT_THAT(r.out, HasSubstr(message)) << args;
+  }
 }
 
 // The claim end to end: gains that synthesize certifies pass validate over the box they

@@ -1,0 +1,48 @@
+// Checks on option values that CLI11's own validators let through: NaN and infinities pass its
+// range checks (every comparison with NaN is false), and "-5" wraps around into an unsigned
+// option. Each runs on the text before conversion.
+#pragma once
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace pneumo::apps {
+
+inline CLI::Validator Finite() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || !std::isfinite(x)) return "must be a finite number, found '" + text + "'";
+        return {};
+      },
+      "FINITE");
+}
+
+// Finite and > 0, said in those words (CLI::PositiveNumber prints a range up to DBL_MAX).
+inline CLI::Validator Positive() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || !std::isfinite(x)) return "must be a finite number, found '" + text + "'";
+        if (!(x > 0.0)) return "must be > 0, found " + text;
+        return {};
+      },
+      "POSITIVE");
+}
+
+inline CLI::Validator NotNegative() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto first = text.find_first_not_of(" \t");
+        if (first != std::string::npos && text[first] == '-') return "must not be negative, found " + text;
+        return {};
+      },
+      "NOT NEGATIVE");
+}
+
+}  // namespace pneumo::apps
