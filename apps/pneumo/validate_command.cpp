@@ -43,13 +43,20 @@ std::string CommandLine(const ValidateArgs& a) {
   return c;
 }
 
-// The box and where it came from: --box, else the certificate's box x box_fraction, else Table I.
+// The box and where it came from: --box, else the box the validation block covered, else the
+// certificate's box x box_fraction, else Table I.
 model::UncertaintyBox ChooseBox(const ValidateArgs& args, const model::Gains& gains,
                                 std::string* source) {
   if (!args.box_path.empty()) {
     *source = "--box " + args.box_path;
     if (!gains.certificate.is_null()) *source += " (instead of the certificate's box)";
     return model::ReadBox(args.box_path);
+  }
+  // What an earlier validation covered (tune validates the whole box and the envelope, which
+  // its certificate, often box_fraction 0, does not describe).
+  if (gains.validation.is_object() && gains.validation.contains("box")) {
+    *source = "the validation block's box (" + gains.validation.value("box_source", std::string("?")) + ")";
+    return model::BoxFromJson(gains.validation.at("box"), args.gains_path, "/validation/box");
   }
   if (gains.certificate.is_object() && gains.certificate.contains("box")) {
     const model::UncertaintyBox box =
@@ -81,12 +88,16 @@ const nlohmann::json* CertificateTrajectory(const model::Gains& gains) {
 
 std::string TrajectorySource(const ValidateArgs& args, const model::Gains& gains) {
   if (!args.trajectory_path.empty()) return args.trajectory_path;
+  if (gains.validation.is_object() && gains.validation.contains("trajectory")) return "the validation block's";
   return CertificateTrajectory(gains) ? "the certificate's" : "the paper's";
 }
 
-// --trajectory, else the one the certificate was computed for, else the paper's.
+// --trajectory, else the one the validation block ran, else the one the certificate was computed
+// for, else the paper's.
 model::Trajectory ChooseTrajectory(const ValidateArgs& args, const model::Gains& gains) {
   if (!args.trajectory_path.empty()) return model::ReadTrajectory(args.trajectory_path);
+  if (gains.validation.is_object() && gains.validation.contains("trajectory"))
+    return model::TrajectoryFromJson(gains.validation.at("trajectory"), args.gains_path + ": /validation/trajectory");
   if (const nlohmann::json* t = CertificateTrajectory(gains))
     return model::TrajectoryFromJson(*t, args.gains_path + ": /certificate/details/trajectory");
   return model::PaperTrajectory(gains.model.geometry.stroke_m);
@@ -256,7 +267,7 @@ Command AddValidateCommand(CLI::App* app) {
       ->required()->check(CLI::ExistingFile);
   auto* plant = cmd->add_option("--plant", args->plant, "model: the perturbed nominal model; rig: the virtual rig, scaled")
       ->check(CLI::IsMember({"model", "rig"}));
-  cmd->add_option("--box", args->box_path, "pneumo.box/1 (default: the certificate's box x box_fraction, else Table I)")
+  cmd->add_option("--box", args->box_path, "pneumo.box/1 (default: the validation block's box, else the certificate's box x box_fraction, else Table I)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--spec", args->spec_path, "pneumo.spec/1 pass rule (default: built in, = data/spec_default.json)")
       ->check(CLI::ExistingFile);

@@ -39,6 +39,13 @@ TEST(TuneCli, ShownButNotProvenGainsRunOnTheBench) {
   EXPECT_DOUBLE_EQ(g.model.mechanics.mass_kg, 32.5);
   EXPECT_EQ(g.validation.at("trajectory"), g.tuning.at("envelope").at("trajectory"));
 
+  // validate reruns what the validation covered (the certificate's box_fraction is 0).
+  const Output v = RunCommand(kPneumo + " validate " + gains + " --no-write");
+  EXPECT_EQ(v.exit_code, 0) << v.out;
+  EXPECT_THAT(v.out, HasSubstr("box: the validation block's box"));
+  EXPECT_THAT(v.out, HasSubstr("(true mass 15.0-50.0 kg)"));
+  EXPECT_THAT(v.out, HasSubstr("verdict: PASS: 0 of 1129 runs fail"));
+
   const Output c = RunCommand(kPneumo + " check-gains " + gains);
   EXPECT_EQ(c.exit_code, 1) << c.out;  // eq. 18 does not hold
   EXPECT_THAT(c.out, HasSubstr("proven (eq. 18, certified bounds): nowhere"));
