@@ -42,6 +42,7 @@ struct Args {
   std::string rig_path;
   std::uint64_t seed{1};
   bool rt{false};
+  bool no_brake{false};
   bool sim_real_time{false};
   bool allow_unverified{false};
   bool allow_other_trajectory{false};
@@ -115,6 +116,7 @@ int Run(const Args& args) {
 
   runtime::SessionOptions options;
   options.gate.allow_unverified = args.allow_unverified;
+  options.controller.brake.enabled = !args.no_brake;
   options.controller.metadata.emplace_back("trajectory", trajectory_note);
   const runtime::RunReport r = runtime::RunSession(bench.get(), gains, args.gains_path,
                                                    trajectory, options, &g_interrupted);
@@ -197,6 +199,9 @@ int main(int argc, char** argv) {
   app.add_flag("--sim-real-time", args.sim_real_time,
                "--bench sim: pace the virtual rig at the sample time (default: simulated time)");
   app.add_flag("--rt", args.rt, "Ask for SCHED_FIFO and locked memory (says so when refused)");
+  app.add_flag("--no-brake", args.no_brake,
+               "After a trip, close the valves at once instead of braking to rest first (see "
+               "README, Safety)");
   app.add_flag("--allow-unverified", args.allow_unverified,
                "Run gains without a holding certificate or a passed validation (hand-tuned); "
                "written in the log as 'unverified: true'");

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 namespace pneumo::runtime {
 namespace {
@@ -104,15 +105,35 @@ std::string LoopStats::CommandLagText() const {
   return buffer;
 }
 
+std::string BrakeReport::Text() const {
+  char buffer[160];
+  switch (end) {
+    case BrakeEnd::kNone: return "";
+    case BrakeEnd::kRest:
+      std::snprintf(buffer, sizeof buffer, "braked %.3f s to rest", duration_s);
+      return buffer;
+    case BrakeEnd::kTimeLimit:
+      std::snprintf(buffer, sizeof buffer, "braked %.3f s (the time limit, |v| %.3f m/s)",
+                    duration_s, std::abs(final_v_m_s));
+      return buffer;
+    case BrakeEnd::kFault:
+    case BrakeEnd::kNoSample:
+      std::snprintf(buffer, sizeof buffer, "braked %.3f s, cut short by ", duration_s);
+      return buffer + std::string(Describe(fault.reason)) + ValueWithUnit(fault);
+  }
+  return "?";
+}
+
 std::string RunReport::StopMessage() const {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "t = %.3f s", stop_time_s);
+  const std::string braked = brake.end == BrakeEnd::kNone ? "" : "; " + brake.Text();
   switch (stop) {
     case StopKind::kCompleted: return std::string("completed at ") + buffer;
-    case StopKind::kInterrupted: return std::string("interrupted at ") + buffer;
+    case StopKind::kInterrupted: return std::string("interrupted at ") + buffer + braked;
     case StopKind::kTripped:
       return std::string("safety stop at ") + buffer + ": " + Describe(trip.reason) +
-             ValueWithUnit(trip);
+             ValueWithUnit(trip) + braked;
   }
   return "?";
 }
@@ -125,7 +146,31 @@ Controller::Controller(Bench* bench, const model::Gains& gains,
       run_trajectory_(trajectory),
       options_(options),
       law_(gains),
-      supervisor_(options.limits) {}
+      supervisor_(options.limits) {
+  const BrakeOptions& b = options.brake;
+  if (!(b.max_time_s > 0.0 && b.max_time_s <= 5.0) || !(b.rest_velocity_m_s > 0.0) ||
+      b.rest_samples < 1)
+    throw std::invalid_argument(
+        "controller: braking needs 0 < max_time_s <= 5 s, rest_velocity_m_s > 0, rest_samples >= 1");
+  if (!(b.bandwidth_rad_s > 0.0 && b.bandwidth_rad_s * gains.controller.sample_time_s <= 0.5))
+    throw std::invalid_argument("controller: the brake's bandwidth must be in (0, 0.5 / Ts]");
+  // dF/du from eq. 14's B0 (of s'' per V, with lambda = 0 s'' = dF/dt / M) at mid-stroke and
+  // mid-pressure, both signs of u averaged. Poles of v' = F / M, F' = b k (-c v - F) at -w, -w:
+  // b k = 2 w, c = w M / 2.
+  const model::Model& nominal = gains_.model;
+  const model::ActuatorParams<double> a = model::ParamsOf(gains_.model);
+  const double p_mid = 0.5 * (nominal.supply_pressure_Pa + nominal.exhaust_pressure_Pa);
+  const model::State mid{.p_P_Pa = p_mid, .p_N_Pa = p_mid, .v_m_s = 0.0, .y_m = 0.0};
+  const double b_N_per_s_V =
+      0.5 *
+      (model::NominalDriftAndGain(a, mid, {}, 0.0, +1).B0 +
+       model::NominalDriftAndGain(a, mid, {}, 0.0, -1).B0) *
+      nominal.mechanics.mass_kg;
+  if (!(b_N_per_s_V > 0.0) || !std::isfinite(b_N_per_s_V))
+    throw std::invalid_argument("controller: the model gives no force per volt to brake with");
+  brake_k_V_per_N_ = 2.0 * b.bandwidth_rad_s / b_N_per_s_V;
+  brake_c_N_s_per_m_ = b.bandwidth_rad_s * nominal.mechanics.mass_kg / 2.0;
+}
 
 Controller::~Controller() = default;
 
@@ -135,8 +180,10 @@ void Controller::Prepare() {
   const double approach_s =
       std::max(0.5, 15.0 * gains_.model.geometry.stroke_m / (8.0 * options_.approach_velocity_m_s)) +
       options_.approach_hold_s;
-  const std::size_t n =
-      static_cast<std::size_t>(std::floor((trajectory_.duration_s() + approach_s) / Ts + 1e-9)) + 1;
+  // ... and braking after a trip at the last sample.
+  const double brake_s = options_.brake.enabled ? options_.brake.max_time_s : 0.0;
+  const std::size_t n = static_cast<std::size_t>(
+                            std::floor((trajectory_.duration_s() + approach_s + brake_s) / Ts + 1e-9)) + 1;
   log_ = std::make_unique<SampleLog>(options_.log_ring_capacity, n + 8);
   jitter_ns_.clear();
   compute_ns_.clear();
@@ -167,6 +214,8 @@ void Controller::Begin(const BenchSample& first) {
   stats_ = {};
   stop_ = StopKind::kCompleted;
   trip_ = {};
+  braking_ = false;
+  brake_ = {};
 }
 
 std::uint32_t Controller::FreshSeq() const noexcept {
@@ -198,8 +247,13 @@ bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
     if (const Trip jump = supervisor_.CheckSeqJump(last_seq_, sample.seq, gap, elapsed_periods)) {
       // Not a sample: no law step, no log record; the stop answers the bench's current seq.
       *trip = jump;
-      trip_ = jump;
-      stop_ = StopKind::kTripped;
+      if (braking_) {
+        EndBrake(BrakeEnd::kFault, jump, static_cast<double>(model::SeqSteps(seq0_, last_seq_) + 1) *
+                                             gains_.controller.sample_time_s);
+      } else {
+        trip_ = jump;
+        stop_ = StopKind::kTripped;
+      }
       Send({.seq = sample.seq, .u_V = 0.0, .flags = model::kCommandStop});
       return true;
     }
@@ -222,23 +276,53 @@ bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
 
   const model::Measurement& m = sample.measurement;
   last_y_m_ = m.y_m;
-  const model::ReferencePoint ref = run_trajectory_.At(t_s);
-  const model::LawOutput out = law_.Step(m, ref);
-  *trip = supervisor_.Check(m, gap, late, out.u_V);
+  last_v_m_s_ = m.v_m_s;
+  model::ReferencePoint ref = braking_ ? model::ReferencePoint{hold_y_m_, 0.0, 0.0, 0.0}
+                                       : run_trajectory_.At(t_s);
+  model::LawOutput out = braking_ ? BrakeOutput(m) : law_.Step(m, ref);
+  Trip found = supervisor_.Check(m, gap, late, out.u_V);
   // formats.md's latency: with no delay, measurement n reports the command of n - 1 applied.
   const bool lag_known = sample.applied_seq != 0 && model::SeqNewer(sample.seq, sample.applied_seq);
   const std::uint32_t lag = lag_known ? model::SeqSteps(sample.applied_seq, sample.seq) - 1 : 0u;
   if (lag_known) {
     ++stats_.lag_known;
     if (lag_.size() < lag_.capacity()) lag_.push_back(lag);
-    if (!*trip) *trip = supervisor_.CheckLag(lag);
+    if (!found) found = supervisor_.CheckLag(lag);
   }
   const bool end = index >= last_index_;
-  const bool stop = *trip || end;
+  bool stop = false;
+  if (braking_) {
+    // A trip braking answers is being answered; any other ends the braking now.
+    if (found && !BrakesAfter(found.reason)) {
+      EndBrake(BrakeEnd::kFault, found, t_s);
+      stop = true;
+    } else {
+      stop = BrakeDone(m, t_s);
+    }
+    found = {};
+  } else if (found) {
+    trip_ = found;
+    stop_ = StopKind::kTripped;
+    stop_time_s_ = t_s;
+    if (options_.brake.enabled && BrakesAfter(found.reason)) {
+      StartBrake(m.y_m);
+      ref = {hold_y_m_, 0.0, 0.0, 0.0};
+      out = BrakeOutput(m);
+    } else {
+      stop = true;
+    }
+  } else if (end) {
+    stop_ = StopKind::kCompleted;
+    stop_time_s_ = t_s;
+    stop = true;
+  } else {
+    stop_time_s_ = t_s;
+  }
   const model::BenchCommand command{.seq = sample.seq,
                                     .u_V = stop ? 0.0 : out.u_V,
                                     .flags = stop ? model::kCommandStop : 0u};
   Send(command);
+  if (braking_ && !stop) ++brake_.samples;
   const std::int64_t latency_ns = bench_->now_ns() - sample.arrival_ns;
   if (compute_ns_.size() < compute_ns_.capacity()) compute_ns_.push_back(SteadyNs() - received_ns);
 
@@ -246,24 +330,74 @@ bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
     const LogRecord record{t_s, command.u_V, m.p_P_Pa, m.p_N_Pa, m.y_m, m.v_m_s, ref.y_m,
                            lag_known ? static_cast<double>(lag) : -1.0,
                            static_cast<double>(latency_ns) * 1e-3};
-    if (!log_->Push(record) && !stop) {
-      *trip = {TripReason::kLoggerOverrun, 0.0};
-      Send({.seq = FreshSeq(), .u_V = 0.0, .flags = model::kCommandStop});
+    // While braking a lost record is only a gap in the log: the stop comes anyway.
+    if (!log_->Push(record) && !stop && !braking_) {
+      trip_ = {TripReason::kLoggerOverrun, 0.0};
+      stop_ = StopKind::kTripped;
+      stop_time_s_ = t_s;
+      if (options_.brake.enabled) {
+        StartBrake(m.y_m);  // the command for this sample is sent: braking from the next
+      } else {
+        Send({.seq = FreshSeq(), .u_V = 0.0, .flags = model::kCommandStop});
+        stop = true;
+      }
     }
   }
   ++stats_.samples;
-  stop_time_s_ = t_s;
+  *trip = trip_;
+  if (stop && braking_) braking_ = false;
+  return stop;
+}
 
-  if (*trip) {
-    trip_ = *trip;
-    stop_ = StopKind::kTripped;
-    return true;
+double Controller::DriveForce(const model::Measurement& m) const noexcept {
+  const model::Geometry& g = gains_.model.geometry;
+  return g.area_P_m2 * m.p_P_Pa - g.area_N_m2 * m.p_N_Pa - gains_.model.mechanics.external_force_N;
+}
+
+model::LawOutput Controller::BrakeOutput(const model::Measurement& m) const noexcept {
+  const double u_max = gains_.controller.u_max_V;
+  model::LawOutput out;
+  const double force_N = DriveForce(m);
+  const double u = brake_k_V_per_N_ * (-brake_c_N_s_per_m_ * m.v_m_s - force_N);
+  out.u_V = std::isfinite(u) ? std::clamp(u, -u_max, u_max) : 0.0;
+  out.saturated = std::abs(out.u_V) >= u_max;
+  return out;
+}
+
+void Controller::StartBrake(double y_m) noexcept {
+  braking_ = true;
+  rest_count_ = 0;
+  hold_y_m_ = y_m;
+  brake_ = {};
+  brake_.hold_y_m = y_m;
+  brake_max_samples_ = static_cast<std::size_t>(
+      std::ceil(options_.brake.max_time_s / gains_.controller.sample_time_s - 1e-9));
+  law_.Reset();
+}
+
+bool Controller::BrakeDone(const model::Measurement& m, double t_s) noexcept {
+  // At rest with a drive force that friction holds: the valves can close and it stays.
+  const bool rest = std::abs(m.v_m_s) < options_.brake.rest_velocity_m_s &&
+                    std::abs(DriveForce(m)) <= gains_.model.mechanics.dry_friction_N;
+  rest_count_ = rest ? rest_count_ + 1 : 0;
+  if (rest_count_ >= options_.brake.rest_samples) {
+    brake_.end = BrakeEnd::kRest;
+  } else if (brake_.samples >= brake_max_samples_) {
+    brake_.end = BrakeEnd::kTimeLimit;
+  } else {
+    return false;
   }
-  if (end) {
-    stop_ = StopKind::kCompleted;
-    return true;
-  }
-  return false;
+  brake_.duration_s = t_s - stop_time_s_;
+  brake_.final_v_m_s = m.v_m_s;
+  return true;
+}
+
+void Controller::EndBrake(BrakeEnd end, const Trip& fault, double t_s) noexcept {
+  brake_.end = end;
+  brake_.fault = fault;
+  brake_.duration_s = t_s - stop_time_s_;
+  brake_.final_v_m_s = last_v_m_s_;
+  braking_ = false;
 }
 
 StopKind Controller::RunLoop(const std::atomic<bool>* interrupt) noexcept {
@@ -275,10 +409,14 @@ StopKind Controller::RunLoop(const std::atomic<bool>* interrupt) noexcept {
       if (Process(sample, &trip)) break;
       have_sample = false;
     }
-    if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed)) {
+    if (!braking_ && interrupt != nullptr && interrupt->load(std::memory_order_relaxed)) {
       stop_ = StopKind::kInterrupted;
-      Send({.seq = FreshSeq(), .u_V = 0.0, .flags = model::kCommandStop});
-      break;
+      if (options_.brake.enabled) {
+        StartBrake(last_y_m_);  // commands from the next sample on
+      } else {
+        Send({.seq = FreshSeq(), .u_V = 0.0, .flags = model::kCommandStop});
+        break;
+      }
     }
     // Index (seq - seq_0 steps) of the sample awaited.
     const std::uint32_t next = model::SeqSteps(seq0_, last_seq_) + 1 +
@@ -310,9 +448,14 @@ StopKind Controller::RunLoop(const std::atomic<bool>* interrupt) noexcept {
         break;
     }
     if (trip) {
-      trip_ = trip;
-      stop_ = StopKind::kTripped;
-      stop_time_s_ = static_cast<double>(next) * gains_.controller.sample_time_s;
+      const double t_s = static_cast<double>(next) * gains_.controller.sample_time_s;
+      if (braking_) {
+        EndBrake(BrakeEnd::kNoSample, trip, t_s);
+      } else {
+        trip_ = trip;
+        stop_ = StopKind::kTripped;
+        stop_time_s_ = t_s;
+      }
       Send({.seq = FreshSeq(), .u_V = 0.0, .flags = model::kCommandStop});
       break;
     }
@@ -326,6 +469,7 @@ RunReport Controller::Finish() {
   report.stop = stop_;
   report.trip = trip_;
   report.stop_time_s = stop_time_s_;
+  report.brake = brake_;
   report.stats = stats_;
   report.stats.jitter_us = PercentilesUs(jitter_ns_);
   report.stats.compute_us = PercentilesUs(compute_ns_);

@@ -14,62 +14,13 @@
 #include "pneumo/runtime/in_process_bench.hpp"
 #include "pneumo/runtime/session.hpp"
 #include "runtime/counting_new.hpp"
+#include "runtime/faulty_plant.hpp"
 #include "runtime/runtime_test_support.hpp"
 
 namespace pneumo::runtime {
 namespace {
 
 using ::testing::HasSubstr;
-
-// Wraps a plant and spoils its sensors from a given sample on; can raise an interrupt.
-class FaultyPlant final : public model::Plant {
- public:
-  explicit FaultyPlant(model::Plant* inner) : inner_(inner) {}
-  long nan_after = -1, freeze_after = -1, freeze_y_after = -1, interrupt_after = -1;
-  std::atomic<bool>* interrupt = nullptr;
-
-  void Reset(double y_m) override {
-    inner_->Reset(y_m);
-    samples_ = 0;
-  }
-  model::Measurement Measure() override {
-    model::Measurement m = inner_->Measure();
-    if (freeze_after >= 0 && samples_ >= freeze_after) {
-      const double t = m.t_s;
-      m = frozen_;
-      m.t_s = t;
-    } else {
-      frozen_ = m;
-    }
-    if (freeze_y_after >= 0 && samples_ >= freeze_y_after) {
-      m.y_m = frozen_y_;
-    } else {
-      frozen_y_ = m.y_m;
-    }
-    if (nan_after >= 0 && samples_ >= nan_after) m.p_N_Pa = std::numeric_limits<double>::quiet_NaN();
-    if (interrupt && samples_ == interrupt_after) interrupt->store(true);
-    ++samples_;
-    return m;
-  }
-  void Advance(double u_V, double duration_s) override { inner_->Advance(u_V, duration_s); }
-  model::State true_state() const override { return inner_->true_state(); }
-  double time_s() const override { return inner_->time_s(); }
-
- private:
-  model::Plant* inner_;
-  model::Measurement frozen_;
-  double frozen_y_ = 0.0;
-  long samples_ = 0;
-};
-
-struct Rig {
-  rig::VirtualRig virtual_rig{rig::DefaultRigParams(), {.seed = 5}};
-  FaultyPlant plant{&virtual_rig};
-  std::atomic<bool> interrupt{false};
-  InProcessBench Bench(double initial_position_m = -0.125) {
-    return InProcessBench(&plant, {.sample_time_s = 0.004, .initial_position_m = initial_position_m});
-  }
-};
 
 RunReport RunHandTuned(Rig* rig, double initial_position_m = -0.125) {
   InProcessBench bench = rig->Bench(initial_position_m);
@@ -159,6 +110,7 @@ TEST(Controller, AFrozenSensorStopsWithinThreeSamples) {
   const RunReport r = RunHandTuned(&rig);
   ASSERT_EQ(r.stop, StopKind::kTripped);
   EXPECT_EQ(r.trip.reason, TripReason::kFrozenSensors);
+  EXPECT_EQ(r.brake.end, BrakeEnd::kNone) << "nothing left to brake on: the stop at once";
   EXPECT_EQ(r.stats.samples, 502u) << "tripped at the 2nd frozen sample (3 identical)";
   EXPECT_EQ(r.log.size(), 502u);
   EXPECT_EQ(r.log.u_V.back(), 0.0);
@@ -172,18 +124,21 @@ TEST(Controller, AFrozenPositionSensorIsSeenFromThePressuresWithinAFewSamples) {
   const RunReport r = RunHandTuned(&rig);
   ASSERT_EQ(r.stop, StopKind::kTripped);
   EXPECT_EQ(r.trip.reason, TripReason::kPositionIgnoresForce) << r.StopMessage();
-  EXPECT_LE(r.stats.samples, 300u + 10u) << r.StopMessage();
+  EXPECT_LE(r.stop_time_s, (300 + 10) * 0.004 + 1e-9) << r.StopMessage();
   EXPECT_THAT(r.StopMessage(), HasSubstr("y repeats while the chamber pressures must move"));
+  EXPECT_EQ(r.brake.end, BrakeEnd::kRest) << "v and the pressures are sound: it brakes";
 }
 
-TEST(Controller, CtrlCStopsAndKeepsEverySampleUpToIt) {
+TEST(Controller, CtrlCBrakesToRestAndKeepsEverySampleUpToIt) {
   Rig rig;
   rig.plant.interrupt = &rig.interrupt;
   rig.plant.interrupt_after = 300;
   const RunReport r = RunHandTuned(&rig);
   EXPECT_EQ(r.stop, StopKind::kInterrupted);
-  EXPECT_EQ(r.log.size(), 301u);
-  EXPECT_THAT(r.StopMessage(), HasSubstr("interrupted at t = 1.200 s"));
+  EXPECT_EQ(r.brake.end, BrakeEnd::kRest) << r.StopMessage();
+  EXPECT_EQ(r.log.size(), 301u + r.brake.samples + 1) << "the trajectory's, the brake's, the stop's";
+  EXPECT_THAT(r.StopMessage(), HasSubstr("interrupted at t = 1.200 s; braked "));
+  EXPECT_EQ(r.log.u_V.back(), 0.0);
 }
 
 TEST(Controller, RefusesGainsForAnotherSampleTimeBeforeTheLoop) {

@@ -9,6 +9,13 @@
 // happens in Prepare() and Finish(). The reference is evaluated at t = (seq - seq_0) Ts, the
 // bench's sample clock, so a lost sample does not shift it.
 //
+// A trip that leaves the sensors the law needs (v and the pressures) trustworthy — a frozen
+// position, the position or velocity limit, Ctrl-C, a logger overrun — is answered by braking
+// first: the same law holds the carriage where it was when the trip came (s = v there), until
+// it is at rest or brake.max_time_s passed, and only then the stop (valves to null) is sent.
+// With the valves at null alone, a carriage at 0.6 m/s coasts ~0.1 m on its air springs. Any
+// other fault, or any fault during braking, sends the stop at once. See BrakesAfter().
+//
 // If the first measured position is more than approach_tolerance_m from the trajectory's start,
 // a quintic move there (peak approach_velocity_m_s) and a hold of approach_hold_s are put in
 // front of it: a bench's carriage starts where it was left.
@@ -32,8 +39,21 @@
 
 namespace pneumo::runtime {
 
+struct BrakeOptions {
+  bool enabled{true};
+  double max_time_s{0.3};           // then the stop, at rest or not
+  double rest_velocity_m_s{0.01};   // |v| below this, and |F| below the model's dry friction
+  int rest_samples{3};              // ... this many samples in a row: at rest, and it stays
+  // The brake is a force loop on the pressures' drive force F = S_P p_P - S_N p_N - F_ext with
+  // a velocity loop around it: u = k (-c v - F), clipped; k and c from the nominal model put
+  // both poles of (v, F) at -bandwidth (critically damped), so that it ends at rest with F ~ 0
+  // and the carriage stays there once the valves close.
+  double bandwidth_rad_s{40.0};
+};
+
 struct ControllerOptions {
   SafetyLimits limits;               // usually DefaultSafetyLimits(gains.model)
+  BrakeOptions brake;
   double approach_velocity_m_s{0.2};
   double approach_tolerance_m{0.002};
   double approach_hold_s{0.5};
@@ -63,10 +83,24 @@ struct LoopStats {
   std::string CommandLagText() const;
 };
 
+enum class BrakeEnd { kNone, kRest, kTimeLimit, kFault, kNoSample };
+
+struct BrakeReport {
+  BrakeEnd end{BrakeEnd::kNone};  // kNone: no braking (the stop was sent at once)
+  std::size_t samples{};          // commands sent while braking
+  double duration_s{};            // from the trip to the stop
+  double hold_y_m{};              // the position held
+  double final_v_m_s{};           // the last measured velocity before the stop
+  Trip fault;                     // kFault / kNoSample: what cut it short
+  // "braked 0.052 s to rest", "braked 0.300 s (time limit, |v| 0.031 m/s)", "" when none.
+  std::string Text() const;
+};
+
 struct RunReport {
   StopKind stop{StopKind::kCompleted};
   Trip trip;
-  double stop_time_s{};        // trajectory time of the last sample
+  double stop_time_s{};        // trajectory time of the trip (or of the last sample)
+  BrakeReport brake;
   LoopStats stats;
   TrackingMetrics metrics;
   model::RigLog log;           // pneumo.log/1 with metadata and y_ref, up to the last sample
@@ -112,6 +146,14 @@ class Controller {
   // answered yet, else the one after the last command (after a timeout, a NaN, Ctrl-C).
   std::uint32_t FreshSeq() const noexcept;
   void Send(const model::BenchCommand& command) noexcept;
+  // Braking from this sample on (its law output is recomputed with the hold reference).
+  void StartBrake(double y_m) noexcept;
+  model::LawOutput BrakeOutput(const model::Measurement& m) const noexcept;
+  double DriveForce(const model::Measurement& m) const noexcept;  // S_P p_P - S_N p_N - F_ext
+  // True when braking should end with this sample (rest or time limit), recording why.
+  bool BrakeDone(const model::Measurement& m, double t_s) noexcept;
+  // Braking cut short by a fault (or no sample): the stop goes at once.
+  void EndBrake(BrakeEnd end, const Trip& fault, double t_s) noexcept;
 
   Bench* bench_;
   model::Gains gains_;
@@ -141,6 +183,13 @@ class Controller {
   std::vector<std::int64_t> jitter_ns_, compute_ns_;  // reserved in Prepare
   std::vector<std::uint32_t> lag_;
   bool logger_overrun_{};
+  bool braking_{};
+  int rest_count_{};
+  std::size_t brake_max_samples_{};
+  BrakeReport brake_;
+  double last_v_m_s_{};
+  double hold_y_m_{};
+  double brake_k_V_per_N_{}, brake_c_N_s_per_m_{};
 };
 
 }  // namespace pneumo::runtime

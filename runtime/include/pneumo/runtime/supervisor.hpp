@@ -96,6 +96,14 @@ enum class TripReason : std::uint8_t {
   kSeqJump,
   kCommandLag,
 };
+// Whether the controller brakes (holds with the law, then stops) after this trip: only when the
+// sensors the law needs, v and both pressures, are still to be trusted and commands still
+// reach the bench in time. Everything else stops at once.
+constexpr bool BrakesAfter(TripReason reason) noexcept {
+  return reason == TripReason::kPositionLimit || reason == TripReason::kVelocityLimit ||
+         reason == TripReason::kFrozenPosition || reason == TripReason::kPositionIgnoresForce ||
+         reason == TripReason::kLoggerOverrun;
+}
 // A sentence naming the limit, e.g. "pressure below the limit". Static storage.
 const char* Describe(TripReason reason) noexcept;
 
