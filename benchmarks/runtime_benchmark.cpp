@@ -2,7 +2,6 @@
 // runtime::Supervisor::Check), on measurements recorded from the virtual rig tracking the paper
 // trajectory. Target: p99.9 under 5 us. The percentiles are of single steps timed with
 // CLOCK_MONOTONIC (its ~20 ns read included), reported as counters.
-#include <time.h>
 
 #include <algorithm>
 #include <vector>
@@ -11,6 +10,7 @@
 
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/law.hpp"
+#include "pneumo/model/monotonic_clock.hpp"
 #include "pneumo/model/trajectory.hpp"
 #include "pneumo/rig/virtual_rig.hpp"
 #include "pneumo/runtime/supervisor.hpp"
@@ -47,11 +47,7 @@ const Recorded& Recording() {
   return r;
 }
 
-std::int64_t Now() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+std::int64_t Now() { return model::MonotonicNs(); }
 
 void BM_ControlStep(benchmark::State& state) {
   const Recorded& rec = Recording();

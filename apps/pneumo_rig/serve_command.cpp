@@ -1,10 +1,5 @@
 // `pneumo-rig serve`: the virtual rig as a real-time pneumo.bench/1 bench over UDP.
-#include <sched.h>
-#include <sys/mman.h>
-
 #include <CLI/CLI.hpp>
-#include <cerrno>
-#include <cstring>
 #include <atomic>
 #include <csignal>
 #include <cstdint>
@@ -14,6 +9,7 @@
 
 #include "pneumo/rig/bench_server.hpp"
 #include "pneumo/rig/rig_params.hpp"
+#include "pneumo/runtime/realtime.hpp"
 
 namespace pneumo::rig_cli {
 namespace {
@@ -26,6 +22,8 @@ struct ServeArgs {
   int port{5555};
   std::string rig_path;
   bool rt{false};
+  int rt_priority{80};
+  int cpu{-1};
   rig::BenchServerOptions options;
 };
 
@@ -35,20 +33,15 @@ void RunServe(ServeArgs* args) {
   args->options.host = args->host;
   args->options.port = static_cast<std::uint16_t>(args->port);
   rig::BenchServer server(params, args->options);
-  if (args->rt) {
-    sched_param param{};
-    param.sched_priority = 80;
-    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-      std::fprintf(stderr, "pneumo-rig serve: --rt: SCHED_FIFO or locked memory refused (%s): "
-                   "serving with normal scheduling\n", std::strerror(errno));
-    }
-  }
+  const runtime::RealtimeGrant realtime = runtime::RequestRealtime(
+      {.fifo_priority = args->rt ? args->rt_priority : 0, .lock_memory = args->rt, .cpu = args->cpu});
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   // The first line is read by scripts and tests (the port, when --port 0 chose one).
   std::printf("pneumo-rig serve: listening on udp://%s:%u (sample time %g s, watchdog %d samples)\n",
               args->host.c_str(), static_cast<unsigned>(server.port()), params.sample_time_s,
               args->options.watchdog_samples);
+  std::printf("pneumo-rig serve: real time: %s\n", realtime.text.c_str());
   std::fflush(stdout);
   const rig::BenchServerResult r = server.Run(&g_interrupted);
   std::printf(
@@ -96,7 +89,13 @@ void AddServeCommand(CLI::App* app) {
   sub->add_option("--watchdog", o.watchdog_samples, "Samples without a command before u = 0")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  sub->add_flag("--rt", args->rt, "Ask for SCHED_FIFO and locked memory (says so when refused)");
+  sub->add_flag("--rt", args->rt,
+                "Ask for SCHED_FIFO (--rt-priority) and locked memory; says which were granted");
+  sub->add_option("--rt-priority", args->rt_priority, "SCHED_FIFO priority with --rt")
+      ->check(CLI::Range(1, 99))
+      ->capture_default_str();
+  sub->add_option("--cpu", args->cpu, "Pin the serving thread to this CPU (default: anywhere)")
+      ->check(CLI::Range(0, 1023));
   auto* faults = sub->add_option_group("Fault injection");
   faults->add_option("--drop-fraction", o.faults.drop_fraction,
                      "Drop this fraction of datagrams, each way")

@@ -2,9 +2,6 @@
 // pneumo.log/1 and prints the loop's statistics and the tracking metrics.
 // Exit codes: 0 completed, 3 safety stop, 130 interrupted (Ctrl-C), 2 a user error (bad flag,
 // refused gains file, bench not answering).
-#include <sched.h>
-#include <sys/mman.h>
-
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cerrno>
@@ -25,6 +22,7 @@
 #include "pneumo/rig/rig_params.hpp"
 #include "pneumo/rig/virtual_rig.hpp"
 #include "pneumo/runtime/in_process_bench.hpp"
+#include "pneumo/runtime/realtime.hpp"
 #include "pneumo/runtime/session.hpp"
 #include "pneumo/runtime/trajectory_choice.hpp"
 #include "pneumo/runtime/udp_bench.hpp"
@@ -42,28 +40,13 @@ struct Args {
   std::string rig_path;
   std::uint64_t seed{1};
   bool rt{false};
+  int rt_priority{80};
+  int cpu{-1};
   bool no_brake{false};
   bool sim_real_time{false};
   bool allow_unverified{false};
   bool allow_other_trajectory{false};
 };
-
-void AskForRealTime() {
-  sched_param param{};
-  param.sched_priority = 80;
-  if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
-    std::printf("pneumo-run: --rt: SCHED_FIFO priority 80 refused (%s): the loop runs with normal "
-                "scheduling (needs CAP_SYS_NICE or an rtprio limit)\n", std::strerror(errno));
-  } else {
-    std::printf("pneumo-run: --rt: SCHED_FIFO priority 80\n");
-  }
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    std::printf("pneumo-run: --rt: memory not locked (%s): page faults may delay samples (needs "
-                "CAP_IPC_LOCK or a larger RLIMIT_MEMLOCK)\n", std::strerror(errno));
-  } else {
-    std::printf("pneumo-run: --rt: memory locked\n");
-  }
-}
 
 int Run(const Args& args) {
   using namespace pneumo;
@@ -110,7 +93,9 @@ int Run(const Args& args) {
   } else {
     bench = std::make_unique<runtime::UdpBench>(runtime::ParseUdpUrl(args.bench));
   }
-  if (args.rt) AskForRealTime();
+  const runtime::RealtimeGrant realtime = runtime::RequestRealtime(
+      {.fifo_priority = args.rt ? args.rt_priority : 0, .lock_memory = args.rt, .cpu = args.cpu});
+  std::printf("pneumo-run: real time: %s\n", realtime.text.c_str());
   std::signal(SIGINT, OnSigint);
   std::signal(SIGTERM, OnSigint);
 
@@ -118,6 +103,7 @@ int Run(const Args& args) {
   options.gate.allow_unverified = args.allow_unverified;
   options.controller.brake.enabled = !args.no_brake;
   options.controller.metadata.emplace_back("trajectory", trajectory_note);
+  options.controller.metadata.emplace_back("realtime", realtime.text);
   const runtime::RunReport r = runtime::RunSession(bench.get(), gains, args.gains_path,
                                                    trajectory, options, &g_interrupted);
   if (!r.proof.empty()) std::printf("pneumo-run: %s\n", r.proof.c_str());
@@ -198,7 +184,14 @@ int main(int argc, char** argv) {
   app.add_option("--seed", args.seed, "--bench sim: sensor noise seed")->capture_default_str();
   app.add_flag("--sim-real-time", args.sim_real_time,
                "--bench sim: pace the virtual rig at the sample time (default: simulated time)");
-  app.add_flag("--rt", args.rt, "Ask for SCHED_FIFO and locked memory (says so when refused)");
+  app.add_flag("--rt", args.rt,
+               "Ask for SCHED_FIFO (--rt-priority) and locked memory for the loop; says which "
+               "were granted, here and in the log");
+  app.add_option("--rt-priority", args.rt_priority, "SCHED_FIFO priority with --rt")
+      ->check(CLI::Range(1, 99))
+      ->capture_default_str();
+  app.add_option("--cpu", args.cpu, "Pin the loop's thread to this CPU (default: anywhere)")
+      ->check(CLI::Range(0, 1023));
   app.add_flag("--no-brake", args.no_brake,
                "After a trip, close the valves at once instead of braking to rest first (see "
                "README, Safety)");

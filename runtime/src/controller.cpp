@@ -1,20 +1,16 @@
 #include "pneumo/runtime/controller.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
+#include "pneumo/model/monotonic_clock.hpp"
+
 namespace pneumo::runtime {
 namespace {
 
-std::int64_t SteadyNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using model::MonotonicNs;
 
 // What ReadLog accepts: finite numbers and positive pressures. Anything else is a sample the
 // supervisor trips on, and it is left out so that the log stays readable up to it.
@@ -238,7 +234,7 @@ void Controller::Send(const model::BenchCommand& command) noexcept {
 }
 
 bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
-  const std::int64_t received_ns = SteadyNs();
+  const std::int64_t received_ns = MonotonicNs();
   const std::uint32_t gap = model::SeqSteps(last_seq_, sample.seq);
   // Periods since the previous sample arrived, rounded up: how far seq may honestly have moved.
   const std::int64_t elapsed_periods =
@@ -324,7 +320,7 @@ bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
   Send(command);
   if (braking_ && !stop) ++brake_.samples;
   const std::int64_t latency_ns = bench_->now_ns() - sample.arrival_ns;
-  if (compute_ns_.size() < compute_ns_.capacity()) compute_ns_.push_back(SteadyNs() - received_ns);
+  if (compute_ns_.size() < compute_ns_.capacity()) compute_ns_.push_back(MonotonicNs() - received_ns);
 
   if (Loggable(m)) {
     const LogRecord record{t_s, command.u_V, m.p_P_Pa, m.p_N_Pa, m.y_m, m.v_m_s, ref.y_m,

@@ -1,26 +1,15 @@
 #include "pneumo/runtime/in_process_bench.hpp"
 
-#include <time.h>
-
 #include <cmath>
 #include <stdexcept>
+
+#include "pneumo/model/monotonic_clock.hpp"
 
 namespace pneumo::runtime {
 namespace {
 
-std::int64_t MonotonicNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-void SleepUntil(std::int64_t t_ns) noexcept {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-  }
-}
+using model::MonotonicNs;
+using model::SleepUntilNs;
 
 }  // namespace
 
@@ -69,7 +58,7 @@ WaitStatus InProcessBench::Wait(std::int64_t deadline_ns, BenchSample* out) noex
   if (options_.clock == Clock::kRealTime) {
     const std::int64_t due = start_ns_ + static_cast<std::int64_t>(seq_ + 1) * period_ns_;
     if (due > deadline_ns) {
-      SleepUntil(deadline_ns);
+      SleepUntilNs(deadline_ns);
       return WaitStatus::kTimeout;
     }
   }
@@ -85,7 +74,7 @@ WaitStatus InProcessBench::Wait(std::int64_t deadline_ns, BenchSample* out) noex
   plant_->Advance(u_V_, options_.sample_time_s);
   ++seq_;
   if (options_.clock == Clock::kRealTime)
-    SleepUntil(start_ns_ + static_cast<std::int64_t>(seq_) * period_ns_);
+    SleepUntilNs(start_ns_ + static_cast<std::int64_t>(seq_) * period_ns_);
   *out = Sample();
   return WaitStatus::kSample;
 }

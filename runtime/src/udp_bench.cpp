@@ -3,9 +3,7 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
-#include <poll.h>
 #include <sys/socket.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -15,14 +13,12 @@
 #include <vector>
 #include <stdexcept>
 
+#include "pneumo/model/monotonic_clock.hpp"
+
 namespace pneumo::runtime {
 namespace {
 
-std::int64_t MonotonicNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using model::MonotonicNs;
 
 std::runtime_error SystemError(const std::string& what) {
   return std::runtime_error(what + ": " + std::strerror(errno));
@@ -133,13 +129,9 @@ WaitStatus UdpBench::Wait(std::int64_t deadline_ns, BenchSample* out) noexcept {
       return WaitStatus::kSample;
     }
     if (bad_sensor) return WaitStatus::kBadSensor;
-    const std::int64_t left_ns = deadline_ns - MonotonicNs();
-    if (left_ns <= 0) return WaitStatus::kTimeout;
-    pollfd p{fd_, POLLIN, 0};
-    const timespec timeout{static_cast<time_t>(left_ns / 1'000'000'000),
-                           static_cast<long>(left_ns % 1'000'000'000)};
-    const int r = ppoll(&p, 1, &timeout, nullptr);
-    if (r < 0 && errno != EINTR) return WaitStatus::kClosed;
+    if (deadline_ns - MonotonicNs() <= 0) return WaitStatus::kTimeout;
+    if (model::WaitReadableUntilNs(fd_, deadline_ns) == model::WaitResult::kError)
+      return WaitStatus::kClosed;
   }
 }
 
