@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -17,6 +18,9 @@ class FaultyPlant final : public model::Plant {
  public:
   explicit FaultyPlant(model::Plant* inner) : inner_(inner) {}
   long nan_after = -1, freeze_after = -1, freeze_y_after = -1, interrupt_after = -1;
+  long pressure_jump_after = -1;  // from then on p_P reads 2 bar high (a sensor offset)
+  long status_after = -1;         // from then on the measurement carries status_bits
+  std::uint32_t status_bits = 0;
   std::atomic<bool>* interrupt = nullptr;
 
   void Reset(double y_m) override {
@@ -38,6 +42,8 @@ class FaultyPlant final : public model::Plant {
       frozen_y_ = m.y_m;
     }
     if (nan_after >= 0 && samples_ >= nan_after) m.p_N_Pa = std::numeric_limits<double>::quiet_NaN();
+    if (pressure_jump_after >= 0 && samples_ >= pressure_jump_after) m.p_P_Pa += 2e5;
+    if (status_after >= 0 && samples_ >= status_after) m.status |= status_bits;
     if (interrupt && samples_ == interrupt_after) interrupt->store(true);
     ++samples_;
     return m;
