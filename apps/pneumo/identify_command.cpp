@@ -53,7 +53,10 @@ int RunIdentify(const IdentifyArgs& args) {
     flows.push_back(std::move(f));
   }
   identify::IdentifyOptions options;
-  options.free_dead_volumes = args.free_dead_volumes;
+  options.dead_volumes = args.free_dead_volumes      ? identify::DeadVolumes::kFree
+                         : args.dead_volumes == "free"  ? identify::DeadVolumes::kFree
+                         : args.dead_volumes == "fixed" ? identify::DeadVolumes::kFixed
+                                                        : identify::DeadVolumes::kAuto;
   options.autodiff_segments = args.autodiff;
   options.flow_degree = args.flow_degree;
   options.segment_length_s = args.segment_length_s;
@@ -100,6 +103,8 @@ int RunIdentify(const IdentifyArgs& args) {
     std::printf("stiction: the carriage holds up to %.4g N while stuck, %.3g x the Coulomb level "
                 "(fit.breakaway_friction_N; validation's model plant breaks loose there)\n",
                 result.breakaway_ratio * m.mechanics.dry_friction_N, result.breakaway_ratio);
+    if (!result.dead_volumes_note.empty())
+      std::printf("dead volumes: %s\n", result.dead_volumes_note.c_str());
     PrintFit("fit:", result.logs);
     PrintFit("validation (held out; mass by equation error):", result.validation);
     for (const auto& c : result.correlations)
@@ -140,7 +145,14 @@ Command AddIdentifyCommand(CLI::App* app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--validate-on", args->validate_on, "held-out pneumo.log/1 files")
       ->check(CLI::ExistingFile);
-  cmd->add_flag("--free-dead-volumes", args->free_dead_volumes, "estimate the dead volumes too");
+  auto* volumes = cmd->add_option(
+      "--dead-volumes", args->dead_volumes,
+      "auto: estimated when the data determine them (relative sd < 10 %), else fixed at the "
+      "initial model's, saying so; free; fixed")
+      ->check(CLI::IsMember({"auto", "free", "fixed"}))
+      ->capture_default_str();
+  cmd->add_flag("--free-dead-volumes", args->free_dead_volumes, "the same as --dead-volumes free")
+      ->excludes(volumes);
   cmd->add_flag("--autodiff", args->autodiff,
                 "segment Jacobians by Ceres autodiff (the reference) instead of the analytic sensitivities");
   cmd->add_option("--box-out", args->box_out, "write a data-derived pneumo.box/1");

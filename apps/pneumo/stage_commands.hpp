@@ -15,7 +15,8 @@ struct IdentifyArgs {
   std::string initial_path;
   std::vector<std::string> flows;
   std::vector<std::string> validate_on;
-  bool free_dead_volumes{false};
+  bool free_dead_volumes{false};  // shorthand for dead_volumes "free"
+  std::string dead_volumes{"auto"};
   bool autodiff{false};
   std::string box_out;
   std::string plot_dir;

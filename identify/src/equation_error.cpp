@@ -141,7 +141,7 @@ EquationErrorResult FitEquationError(const std::vector<PreparedLog>& logs,
 
   auto build_logs = [&](int degree, std::vector<Normal> fold_normals[2]) {
     const Scaling s = MakeScaling(initial, u_scale_V, degree);
-    const RowBuilder rows{&initial, &s, options.free_dead_volumes, degree};
+    const RowBuilder rows{&initial, &s, (options.dead_volumes == DeadVolumes::kFree), degree};
     for (int c = 0; c < 2; ++c) fold_normals[c].assign(folds, Normal(rows.columns()));
     for (const auto& log : logs) {
       if (log.n <= 2 * kEdge) continue;
@@ -156,7 +156,7 @@ EquationErrorResult FitEquationError(const std::vector<PreparedLog>& logs,
   // `bench_weight` (the logs' residual RMS).
   auto build_bench = [&](int degree, Normal bench_normal[2], double bench_weight) {
     const Scaling s = MakeScaling(initial, u_scale_V, degree);
-    const RowBuilder rows{&initial, &s, options.free_dead_volumes, degree};
+    const RowBuilder rows{&initial, &s, (options.dead_volumes == DeadVolumes::kFree), degree};
     for (int c = 0; c < 2; ++c) bench_normal[c] = Normal(rows.columns());
     Eigen::VectorXd x;
     for (const auto& b : bench) {
@@ -207,7 +207,7 @@ EquationErrorResult FitEquationError(const std::vector<PreparedLog>& logs,
       p.k = sol.k;
       for (int c = 0; c < 2; ++c) {
         p.flow[c].assign(sol.beta[c].data(), sol.beta[c].data() + 3 * n);
-        if (options.free_dead_volumes)
+        if ((options.dead_volumes == DeadVolumes::kFree))
           p.dead_volume[c] = std::clamp(sol.beta[c](3 * n) * sol.k, 1e-3, 10.0);
       }
       const model::Model fold_model = ModelOf(initial, s, p, priors);
@@ -265,7 +265,7 @@ EquationErrorResult FitEquationError(const std::vector<PreparedLog>& logs,
   const int n = result.degree + 1;
   for (int c = 0; c < 2; ++c) {
     p.flow[c].assign(sol.beta[c].data(), sol.beta[c].data() + 3 * n);
-    if (options.free_dead_volumes)
+    if ((options.dead_volumes == DeadVolumes::kFree))
       p.dead_volume[c] = std::clamp(sol.beta[c](3 * n) * sol.k, 1e-3, 10.0);
   }
 

@@ -160,9 +160,13 @@ PressureTrace SimulatePressures(const model::Model& m, const model::RigLog& log,
   return trace;
 }
 
-IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& initial,
-                        const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
-                        const std::vector<NamedLog>& validation_logs) {
+namespace {
+
+// One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
+IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Model& initial,
+                            const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
+                            const std::vector<NamedLog>& validation_logs) {
+  const bool free_volumes = options.dead_volumes == DeadVolumes::kFree;
   PNEUMO_THROW_UNLESS(options.flow_degree >= 0 && options.flow_degree <= 5,
                       "IdentifyOptions: flow_degree in 0..5");
   PNEUMO_THROW_UNLESS(options.max_flow_degree >= 1 && options.max_flow_degree <= 5,
@@ -247,7 +251,7 @@ IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& i
   // 3. Statistics.
   const detail::Statistics st = fit.ComputeStatistics();
   result.condition_number = st.condition_number;
-  const auto names = detail::ParameterNames(ee.degree, options.free_dead_volumes, log_names);
+  const auto names = detail::ParameterNames(ee.degree, free_volumes, log_names);
   std::vector<double> values{P.k};
   std::vector<double> to_si{1.0};
   const int n = ee.degree + 1;
@@ -258,7 +262,7 @@ IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& i
         to_si.push_back(scaling.part_scale(part));
       }
   const auto& g = initial.geometry;
-  if (options.free_dead_volumes) {
+  if (free_volumes) {
     values.push_back(result.model.geometry.dead_volume_P_m3);
     to_si.push_back(g.area_P_m2 * g.stroke_m);
     values.push_back(result.model.geometry.dead_volume_N_m3);
@@ -356,7 +360,7 @@ IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& i
       {"options",
        {{"flow_degree", options.flow_degree}, {"max_flow_degree", options.max_flow_degree},
         {"degree_tolerance", options.degree_tolerance}, {"cv_folds", options.cv_folds},
-        {"free_dead_volumes", options.free_dead_volumes},
+        {"dead_volumes", ToString(options.dead_volumes)},
         {"autodiff_segments", options.autodiff_segments},
         {"segment_length_s", options.segment_length_s},
         {"integration_step_s", options.integration_step_s},
@@ -367,6 +371,91 @@ IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& i
         {"function_tolerance", options.function_tolerance},
         {"prediction_horizon_s", options.prediction_horizon_s}}}};
   return result;
+}
+
+
+// Relative sd of the two dead volumes in an estimate with them free (NaN when unknown), and
+// whether a poorly identifiable direction leans on one.
+struct VolumeSpread {
+  double rel_sd[2]{std::nan(""), std::nan("")};
+  bool in_weak_direction{};
+};
+
+VolumeSpread SpreadOfVolumes(const IdentifyResult& r) {
+  VolumeSpread s;
+  for (const ParameterEstimate& p : r.parameters) {
+    const int c = p.name == "dead_volume_P_m3" ? 0 : p.name == "dead_volume_N_m3" ? 1 : -1;
+    if (c >= 0 && p.value > 0.0) s.rel_sd[c] = p.std_dev / p.value;
+  }
+  for (const WeakDirection& w : r.weak_directions)
+    for (const auto& [name, component] : w.components)
+      s.in_weak_direction |= name.rfind("dead_volume", 0) == 0 && std::abs(component) >= 0.3;
+  return s;
+}
+
+std::string Percent(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, std::isfinite(x) ? "%.1f %%" : "unknown", 100.0 * x);
+  return b;
+}
+
+}  // namespace
+
+const char* ToString(DeadVolumes mode) {
+  switch (mode) {
+    case DeadVolumes::kAuto: return "auto";
+    case DeadVolumes::kFree: return "free";
+    case DeadVolumes::kFixed: return "fixed";
+  }
+  return "?";
+}
+
+IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& initial,
+                        const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
+                        const std::vector<NamedLog>& validation_logs) {
+  PNEUMO_THROW_UNLESS(options.dead_volume_max_rel_sd > 0.0,
+                      "IdentifyOptions: dead_volume_max_rel_sd must be positive");
+  const auto& g = initial.geometry;
+  char fixed_at[96];
+  std::snprintf(fixed_at, sizeof fixed_at, "fixed at the initial model's %.3g / %.3g m^3",
+                g.dead_volume_P_m3, g.dead_volume_N_m3);
+  if (options.dead_volumes != DeadVolumes::kAuto) {
+    IdentifyResult r = IdentifyWith(logs, initial, flows, options, validation_logs);
+    r.dead_volumes_estimated = options.dead_volumes == DeadVolumes::kFree;
+    r.dead_volumes_note = r.dead_volumes_estimated ? "estimated (--dead-volumes free)"
+                                                   : std::string(fixed_at) + " (--dead-volumes fixed)";
+    r.model.fit["dead_volumes"] = {{"mode", ToString(options.dead_volumes)},
+                                   {"estimated", r.dead_volumes_estimated},
+                                   {"note", r.dead_volumes_note}};
+    return r;
+  }
+  IdentifyOptions free_options = options;
+  free_options.dead_volumes = DeadVolumes::kFree;
+  IdentifyResult free = IdentifyWith(logs, initial, flows, free_options, validation_logs);
+  const VolumeSpread s = SpreadOfVolumes(free);
+  const bool determined = free.ok() && !s.in_weak_direction &&
+                          s.rel_sd[0] < options.dead_volume_max_rel_sd &&
+                          s.rel_sd[1] < options.dead_volume_max_rel_sd;
+  const std::string spread = "sd " + Percent(s.rel_sd[0]) + " / " + Percent(s.rel_sd[1]);
+  IdentifyResult r;
+  if (determined || free.status == IdentifyStatus::kInvalidInput ||
+      free.status == IdentifyStatus::kInsufficientExcitation) {
+    r = std::move(free);
+    r.dead_volumes_estimated = determined;
+    r.dead_volumes_note = determined ? "estimated: the logs determine them (" + spread + ")" : "";
+  } else {
+    IdentifyOptions fixed_options = options;
+    fixed_options.dead_volumes = DeadVolumes::kFixed;
+    r = IdentifyWith(logs, initial, flows, fixed_options, validation_logs);
+    r.dead_volumes_note =
+        std::string(fixed_at) + ": the logs do not determine them (" + spread +
+        (s.in_weak_direction ? ", in a poorly identifiable direction" : "") +
+        (free.ok() ? "" : std::string(", the fit with them free: ") + ToString(free.status)) + ")";
+  }
+  r.model.fit["dead_volumes"] = {{"mode", "auto"},
+                                 {"estimated", r.dead_volumes_estimated},
+                                 {"note", r.dead_volumes_note}};
+  return r;
 }
 
 }  // namespace pneumo::identify

@@ -27,7 +27,7 @@ constexpr double kSlopeTolerance = 0.05;
 
 std::vector<double*> OutputErrorFit::Impl::SharedBlocks() {
   std::vector<double*> b{&params.k, params.flow[0].data(), params.flow[1].data()};
-  if (options.free_dead_volumes) b.push_back(params.dead_volume);
+  if ((options.dead_volumes == DeadVolumes::kFree)) b.push_back(params.dead_volume);
   b.push_back(params.mechanics);
   for (double& m : params.mass) b.push_back(&m);
   return b;
@@ -36,7 +36,7 @@ std::vector<double*> OutputErrorFit::Impl::SharedBlocks() {
 std::vector<int> OutputErrorFit::Impl::SharedSizes() const {
   const int f = 3 * (scaling.degree + 1);
   std::vector<int> s{1, f, f};
-  if (options.free_dead_volumes) s.push_back(2);
+  if ((options.dead_volumes == DeadVolumes::kFree)) s.push_back(2);
   s.push_back(2);
   for (std::size_t l = 0; l < params.mass.size(); ++l) s.push_back(1);
   return s;
@@ -80,7 +80,7 @@ OutputErrorFit::OutputErrorFit(const std::vector<PreparedLog>& logs,
     problem.SetParameterLowerBound(P.dead_volume, c, 1e-3);
     problem.SetParameterUpperBound(P.dead_volume, c, 10.0);
   }
-  if (!options.free_dead_volumes) problem.SetParameterBlockConstant(P.dead_volume);
+  if (!(options.dead_volumes == DeadVolumes::kFree)) problem.SetParameterBlockConstant(P.dead_volume);
   problem.AddParameterBlock(P.mechanics, 2);
   for (int c = 0; c < 2; ++c) {
     problem.SetParameterLowerBound(P.mechanics, c, 0.0);

@@ -33,6 +33,8 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
       "forward sensitivities), "
       "continuity residuals, per-sample Huber loss, bounds and flow-shape penalties";
   fit["flow_degree"] = r.flow_degree;
+  if (!r.dead_volumes_note.empty())
+    fit["dead_volumes"] = {{"estimated", r.dead_volumes_estimated}, {"note", r.dead_volumes_note}};
   fit["degree_criterion"] =
       "smallest degree whose blocked cross-validated RMS of the simulated pressures [Pa] (each "
       "fold's equation-error flows driving the pressure equations with the log's u, y, v over "

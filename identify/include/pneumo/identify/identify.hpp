@@ -67,12 +67,20 @@ struct NamedFlow {
 // std::invalid_argument naming the file for any other value.
 FlowChamber ChamberOfFlow(const model::FlowMeasurements& flow, const std::string& name);
 
+// Dead volumes: estimated, fixed at the initial model's values, or (kAuto) estimated when the
+// data determine them — the fit's covariance gives each a relative sd under
+// dead_volume_max_rel_sd and no poorly identifiable direction leans on one — else fixed, saying
+// why. Wrong fixed volumes bias k (k absorbs a volume error).
+enum class DeadVolumes { kAuto, kFree, kFixed };
+const char* ToString(DeadVolumes mode);
+
 struct IdentifyOptions {
   int flow_degree{0};             // 0: choose from the data in [1, max_flow_degree]
   int max_flow_degree{5};
   double degree_tolerance{0.002};  // relative excess of CV RMS over the best that is accepted
   int cv_folds{5};                // contiguous blocks of every log
-  bool free_dead_volumes{false};
+  DeadVolumes dead_volumes{DeadVolumes::kAuto};
+  double dead_volume_max_rel_sd{0.1};
   double segment_length_s{0.15};  // multiple-shooting segment length
   // Largest RK4 step inside the residuals and simulations; shorter where the start model's
   // local rates need it (h lambda <= 1).
@@ -145,6 +153,11 @@ struct IdentifyResult {
   // Stiction: the 99 % quantile of the holding force while the carriage is stuck, over the
   // Coulomb level (>= 1); written into the model as fit.breakaway_friction_N.
   double breakaway_ratio{1.0};
+  // Whether the dead volumes were estimated, and why (or why not), e.g. "estimated (sd 1.8 % /
+  // 0.7 %)" or "fixed at the initial model's 1e-05 / 1e-05 m^3: the logs do not determine them
+  // (sd 41 % / 63 %)".
+  bool dead_volumes_estimated{false};
+  std::string dead_volumes_note;
   int flow_degree{};
   std::vector<double> degree_cv_rms;  // index d - 1 for degree d: CV simulated-pressure RMS [Pa]
   std::vector<LogFit> logs;
