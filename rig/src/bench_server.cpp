@@ -2,9 +2,7 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
-#include <poll.h>
 #include <sys/socket.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <array>
@@ -16,16 +14,13 @@
 #include <stdexcept>
 
 #include "pneumo/model/bench_protocol.hpp"
+#include "pneumo/model/monotonic_clock.hpp"
 #include "pneumo/rig/virtual_rig.hpp"
 
 namespace pneumo::rig {
 namespace {
 
-std::int64_t MonotonicNs() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using model::MonotonicNs;
 
 std::runtime_error SystemError(const std::string& what) {
   return std::runtime_error(what + ": " + std::strerror(errno));
@@ -86,8 +81,7 @@ BenchServerResult BenchServer::Run(const std::atomic<bool>* interrupt) {
   for (bool connected = false; !connected;) {
     if (interrupted()) return result.end = "interrupted before a controller connected", result;
     if (MonotonicNs() >= give_up) return result.end = "no controller connected", result;
-    pollfd p{fd_, POLLIN, 0};
-    poll(&p, 1, 100);
+    (void)model::WaitReadableUntilNs(fd_, std::min(give_up, MonotonicNs() + 100'000'000));
     std::uint8_t buffer[model::kCommandDatagramBytes + 1];
     socklen_t length = sizeof peer;
     const ssize_t n = recvfrom(fd_, buffer, sizeof buffer, MSG_TRUNC,
@@ -176,11 +170,7 @@ BenchServerResult BenchServer::Run(const std::atomic<bool>* interrupt) {
       if (now >= t_ns) return;
       const std::int64_t until =
           best != delayed_count ? std::min(t_ns, delayed[best].send_ns) : t_ns;
-      const std::int64_t left_ns = std::max<std::int64_t>(0, until - now);
-      pollfd p{fd_, POLLIN, 0};
-      const timespec timeout{static_cast<time_t>(left_ns / 1'000'000'000),
-                             static_cast<long>(left_ns % 1'000'000'000)};
-      (void)ppoll(&p, 1, &timeout, nullptr);
+      (void)model::WaitReadableUntilNs(fd_, until);
     }
   };
 
