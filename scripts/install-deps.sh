@@ -6,7 +6,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libceres-dev libnlopt-cxx-dev coinor-libipopt-dev libboost-dev
-  gnuplot-nox
+  gnuplot-nox libsodium-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -12,9 +12,8 @@
 
 namespace pneumo::identify {
 
-// SHA-256 (FIPS 180-4) of bytes, as 64 lowercase hex digits.
-std::string Sha256Hex(std::string_view data);
-// Of a file's bytes; throws std::runtime_error naming the file when it cannot be read.
+// SHA-256 (FIPS 180-4, model/sha256.hpp) of a file's bytes, as 64 lowercase hex digits; throws
+// std::runtime_error naming the file when it cannot be read.
 std::string Sha256OfFile(const std::string& path);
 
 // The whole result as one JSON object (status, message, fit block, box).
