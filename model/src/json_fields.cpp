@@ -66,6 +66,20 @@ std::string JsonObject::String(std::string_view key) const {
   return s.get<std::string>();
 }
 
+bool JsonObject::Bool(std::string_view key) const {
+  const nlohmann::json& b = Member(key, "true or false");
+  if (!b.is_boolean()) Fail(key, "expected true or false, found " + Found(b));
+  return b.get<bool>();
+}
+
+std::uint64_t JsonObject::Count(std::string_view key) const {
+  const nlohmann::json& n = Member(key, "non-negative integer");
+  // A parsed file holds 10 as unsigned; JSON built in code may hold it as a signed integer.
+  const bool ok = n.is_number_unsigned() || (n.is_number_integer() && n.get<std::int64_t>() >= 0);
+  if (!ok) Fail(key, "expected a non-negative integer, found " + Found(n));
+  return n.get<std::uint64_t>();
+}
+
 double JsonObject::Number(std::string_view key) const {
   const nlohmann::json& n = Member(key, "number");
   if (!n.is_number()) Fail(key, "expected a number, found " + Found(n));

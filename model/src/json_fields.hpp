@@ -2,6 +2,8 @@
 // pointer of what it read, so errors read "FILE: /geometry/area_P_m2: missing required number".
 #pragma once
 
+#include <cstdint>
+
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -19,6 +21,8 @@ class JsonObject {
   JsonObject Object(std::string_view key) const;
   const nlohmann::json& Array(std::string_view key) const;  // non-empty array
   std::string String(std::string_view key) const;
+  bool Bool(std::string_view key) const;
+  std::uint64_t Count(std::string_view key) const;  // a non-negative integer
   double Number(std::string_view key) const;  // finite
   double Positive(std::string_view key) const;
   double NonNegative(std::string_view key) const;

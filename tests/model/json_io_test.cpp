@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "pneumo/model/errors.hpp"
+#include "support/gains_blocks.hpp"
 
 namespace pneumo::model {
 namespace {
@@ -425,9 +426,10 @@ TEST(GainsJson, RoundTripsWithCertificateAndValidation) {
   in.controller.alpha_M = 7000.0 + 1e-9;
   in.controller.lambda_per_s = 15.0;
   in.model = AwkwardModel();
-  in.certificate = {
-      {"method", "interval-branch-and-bound"}, {"holds", true}, {"C", {{"upper", 1.5}}}};
-  in.validation = {{"runs", 1000}, {"seed", 42}};
+  in.certificate = test::CertificateFor(in);
+  in.certificate["details"] = {{"witness", "kept as it is"}};
+  in.validation = test::ValidationFor(in);
+  in.validation["aggregates"] = {{"max_error_m", {{"p50", 1e-4}}}};
   const json j = ToJson(in);
   EXPECT_EQ(Keys(j),
             (std::set<std::string>{"schema", "controller", "model", "certificate", "validation"}));

@@ -206,8 +206,8 @@ TEST(EndToEnd, RunsTheValidatedTrajectoryAndRefusesAnother) {
   const auto dir = pneumo::test::TestDir();
   pneumo::model::Gains g = pneumo::test::HandTunedGains();
   const std::string gentle = PNEUMO_SOURCE_DIR "/data/trajectory_gentle.json";
-  g.validation = {{"passed", true},
-                  {"trajectory", pneumo::model::ToJson(pneumo::model::ReadTrajectory(gentle))}};
+  g.validation = pneumo::test::ValidationFor(g);
+  g.validation["trajectory"] = pneumo::model::ToJson(pneumo::model::ReadTrajectory(gentle));
   const std::string gains = (dir / "gains.json").string();
   pneumo::model::WriteGains(gains, g);
   const std::string paper = PNEUMO_SOURCE_DIR "/data/trajectory_paper.json";

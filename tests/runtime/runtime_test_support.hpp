@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "pneumo/model/gains.hpp"
+#include "support/gains_blocks.hpp"
 #include "support/paper_model.hpp"
 #include "support/test_dir.hpp"
 
@@ -22,12 +23,8 @@ inline model::Gains HandTunedGains() {
   return g;
 }
 
-inline model::Gains CertifiedGains() {
-  model::Gains g = HandTunedGains();
-  g.certificate = {{"method", "test"}, {"holds", true}};
-  g.validation = {{"runs", 10}, {"passed", true}};
-  return g;
-}
+// The same with a certificate and a passed validation, both bound to these gains.
+inline model::Gains CertifiedGains() { return WithBoundBlocks(HandTunedGains()); }
 
 inline std::filesystem::path TestDir() { return FreshTestDir("pneumo_runtime"); }
 

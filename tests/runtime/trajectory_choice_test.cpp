@@ -21,7 +21,7 @@ model::Trajectory Gentle() {
 
 model::Gains ValidatedOn(const model::Trajectory& t) {
   model::Gains g = test::CertifiedGains();
-  g.validation["trajectory"] = model::ToJson(t);
+  g.validation["trajectory"] = model::ToJson(t);  // the trajectory is not part of the binding
   return g;
 }
 

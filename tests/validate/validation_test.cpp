@@ -13,6 +13,7 @@
 #include "pneumo/validate/junit.hpp"
 #include "pneumo/validate/metric_table.hpp"
 #include "pneumo/validate/validation_json.hpp"
+#include "support/gains_blocks.hpp"
 
 namespace pneumo::validate {
 namespace {
@@ -138,7 +139,7 @@ TEST(Validation, BlockRoundTripsThroughReadGainsAndLeavesTheRestAlone) {
   fs::create_directories(dir);
   const std::string path = (dir / "gains.json").string();
   nlohmann::json original = model::ReadJsonFile(kHandTuned);
-  original["certificate"] = {{"method", "test"}, {"holds", false}};
+  original["certificate"] = test::CertificateFor(model::GainsFromJson(original, kHandTuned), false);
   model::WriteJsonFile(path, original);
 
   Scenario s = HandTuned();

@@ -23,6 +23,13 @@ UncertaintyBox BoxFromJson(const nlohmann::json& j, const std::string& name,
                            const std::string& pointer = "");
 nlohmann::json ToJson(const UncertaintyBox& box);
 
+// The controller object of a gains file (its law, gains, sample time and input limit).
+ControllerSettings ControllerFromJson(const nlohmann::json& j, const std::string& name,
+                                      const std::string& pointer);
+nlohmann::json ToJson(const ControllerSettings& controller);
+
+// Also reads a certificate or validation block that is present (CertificateFromJson,
+// ValidationFromJson), so a malformed one fails at load; both are kept verbatim in Gains.
 Gains GainsFromJson(const nlohmann::json& j, const std::string& name);
 nlohmann::json ToJson(const Gains& gains);
 
