@@ -8,6 +8,8 @@
 
 #include "commands.hpp"
 #include "verdicts.hpp"
+#include "pneumo/model/binding.hpp"
+#include "pneumo/model/certificate_block.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/synthesize/synthesize.hpp"
 
@@ -22,34 +24,38 @@ struct CheckArgs {
 
 int RunCheckGains(const CheckArgs& a) {
   const model::Gains gains = model::ReadGains(a.gains_path);
-  const nlohmann::json& cert = gains.certificate;
-  const bool has_cert = cert.is_object();
-  // The box: --box, else the certificate's, else Table I. The domain: the certificate's, else
-  // the paper's state box for the paper's trajectory.
+  const std::optional<model::CertificateBlock> cert = model::CertificateOf(gains, a.gains_path);
+  // The box: --box, else the certificate's, else Table I. The box fraction: the certificate's,
+  // else the whole box. The domain: the certificate's, else the paper's state box for the
+  // paper's trajectory.
   model::UncertaintyBox box;
   if (!a.box_path.empty())
     box = model::ReadBox(a.box_path);
-  else if (has_cert && cert.contains("box"))
-    box = model::BoxFromJson(cert.at("box"), a.gains_path, "/certificate/box");
-  const double fraction =
-      has_cert && cert.contains("box_fraction") ? cert.at("box_fraction").get<double>() : 1.0;
+  else if (cert)
+    box = cert->box;
+  const double fraction = cert ? cert->box_fraction : 1.0;
   const synthesize::Domain domain =
-      has_cert && cert.contains("domain")
-          ? synthesize::DomainFromJson(cert.at("domain"), a.gains_path, "/certificate/domain")
-          : synthesize::PaperDomain(gains.model, model::PaperTrajectory(gains.model.geometry.stroke_m));
+      cert ? synthesize::DomainFromJson(cert->domain, a.gains_path, "/certificate/domain")
+           : synthesize::PaperDomain(gains.model, model::PaperTrajectory(gains.model.geometry.stroke_m));
+  // A block computed for other gains (edited after checking) describes nothing in this file.
+  const std::vector<std::string> stale = StaleBlocks(gains, a.gains_path);
+  const bool fresh = stale.empty();
   synthesize::BoundsOptions options;
   options.threads = a.threads;
   const model::ControllerSettings& g = gains.controller;
   const synthesize::Certificate c =
       synthesize::Certify(gains.model, box, fraction, domain, g, options);
   if (a.json) {
-    std::cout << synthesize::ToJson(c, gains.model).dump() << "\n";
-    return c.holds ? 0 : 1;
+    nlohmann::json block = synthesize::ToJson(c, gains.model);
+    block["binds"] = model::BindingJson(gains);
+    std::cout << block.dump() << "\n";
+    for (const std::string& s : stale) std::cerr << "pneumo check-gains: STALE: " << s << "\n";
+    return c.holds && fresh ? 0 : 1;
   }
   std::printf("gains alpha_m %.6g, alpha_M %.6g m/s^3, lambda %.6g 1/s, u_max %.3g V\n", g.alpha_m,
               g.alpha_M, g.lambda_per_s, g.u_max_V);
   std::printf("domain: %s, %zu box(es); box fraction %.4g\n",
-              has_cert && cert.contains("domain") ? "the certificate's" : "the paper's state box",
+              cert ? "the certificate's" : "the paper's state box",
               domain.size(), fraction);
   const synthesize::CertifiedBounds& b = c.bounds;
   std::printf("  C   <= %.6g (reached %.6g)   K_m >= %.6g (reached %.6g)   K_M <= %.6g (reached %.6g)\n",
@@ -74,8 +80,9 @@ int RunCheckGains(const CheckArgs& a) {
   std::printf("%s\n", c.holds ? "the conditions hold: gains certified on this domain and box"
                               : "the conditions do NOT hold");
   std::printf("what %s says:\n", a.gains_path.c_str());
-  PrintProvenAndShown(gains, "  ");
-  return c.holds ? 0 : 1;
+  PrintProvenAndShown(gains, a.gains_path, "  ");
+  if (!fresh) std::printf("the file's certificate or validation is STALE: check and validate the gains again\n");
+  return c.holds && fresh ? 0 : 1;
 }
 
 }  // namespace
@@ -86,7 +93,8 @@ Command AddCheckGainsCommand(CLI::App* app) {
       "check-gains",
       "Recompute certified C, K_m, K_M for a gains file (its certificate's domain and box, or the\n"
       "paper's state box and Table I) and print the margins of eq. 18 and the peak input.\n"
-      "Exit 0 only if the conditions hold, 1 if not. Example:\n"
+      "Exit 0 only if the conditions hold and the file's certificate and validation still bind its\n"
+      "gains (not edited since), 1 if not. Example:\n"
       "  pneumo check-gains gains.json --box data/box_table1.json");
   cmd->add_option("gains", args->gains_path, "pneumo.gains/1 file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--box", args->box_path, "pneumo.box/1 file (default: the certificate's, or Table I)")

@@ -113,7 +113,7 @@ int RunPipeline(const PipelineArgs& a) {
               "inside), report %s/report/report.md\n",
               rc == 0 ? "PASS" : "FAIL", model_path.c_str(), whole_box.c_str(), gains_path.c_str(),
               dir.c_str());
-  PrintProvenAndShown(gains);
+  PrintProvenAndShown(gains, gains_path);
   if (rc != 0 && gains.tuning.contains("failure")) {
     const nlohmann::json& f = gains.tuning.at("failure");
     std::printf("pipeline: no gains found pass over the whole box; the tuned gains pass on %.3g of it. "

@@ -14,6 +14,7 @@
 #include "pneumo/model/law.hpp"
 #include "pneumo/model/log_io.hpp"
 #include "pneumo/model/model_plant.hpp"
+#include "pneumo/model/validation_block.hpp"
 #include "pneumo/rig/virtual_rig.hpp"
 #include "pneumo/validate/closed_loop.hpp"
 
@@ -35,15 +36,14 @@ struct SimulateArgs {
 int RunSimulate(const SimulateArgs& args) {
   const model::Gains gains = model::ReadGains(args.gains_path);
   // --trajectory, else the one the gains were validated on, else the paper's.
-  const bool validated_trajectory = gains.validation.is_object() && gains.validation.contains("trajectory");
+  const std::optional<model::ValidationBlock> validation = model::ValidationOf(gains, args.gains_path);
+  const std::optional<model::Trajectory> validated =
+      validation ? validation->trajectory : std::optional<model::Trajectory>();
   const model::Trajectory trajectory =
       !args.trajectory_path.empty() ? model::ReadTrajectory(args.trajectory_path)
-      : validated_trajectory
-          ? model::TrajectoryFromJson(gains.validation.at("trajectory"), args.gains_path + ": /validation/trajectory")
-          : model::PaperTrajectory(gains.model.geometry.stroke_m);
-  if (validated_trajectory && !args.trajectory_path.empty() &&
-      !model::SameSegments(trajectory, model::TrajectoryFromJson(gains.validation.at("trajectory"),
-                                                                 args.gains_path + ": /validation/trajectory")))
+      : validated                   ? *validated
+                                    : model::PaperTrajectory(gains.model.geometry.stroke_m);
+  if (validated && !args.trajectory_path.empty() && !model::SameSegments(trajectory, *validated))
     std::fprintf(stderr, "pneumo simulate: warning: %s is not the trajectory %s was validated on; "
                  "what its validation shows does not cover this run\n",
                  args.trajectory_path.c_str(), args.gains_path.c_str());

@@ -16,6 +16,7 @@
 #include "stage_commands.hpp"
 #include "verdicts.hpp"
 #include "pneumo/model/atomic_file.hpp"
+#include "pneumo/model/binding.hpp"
 #include "pneumo/model/errors.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/rig/rig_params.hpp"
@@ -151,7 +152,8 @@ int RunTune(const TuneArgs& a) {
   gains.controller = g;
   gains.model = nominal;
   gains.certificate = ProofJson(proof, nominal, trajectory, a.domain);
-  gains.validation = validate::ValidationBlock(v, spec, box_source);
+  gains.validation = validate::ValidationBlock(v, spec, box_source);  // binds v's gains: these
+  gains.certificate["binds"] = model::BindingJson(gains);
   gains.tuning = {
       {"tool", std::string("pneumo tune ") + PNEUMO_VERSION},
       {"command", a.command_line},
@@ -200,7 +202,7 @@ int RunTune(const TuneArgs& a) {
                 t.wall_time_s);
     std::printf("stopped: %s\n", t.stop_reason.c_str());
     if (t.start_objective) std::printf("start (--start): worst normalized excess %.3f\n", *t.start_objective);
-    PrintProvenAndShown(gains);
+    PrintProvenAndShown(gains, a.output_path);
     if (!failure.is_null()) {
       const nlohmann::json& w = failure.at("worst_run");
       std::printf("no tuned gains pass over the whole box: they pass on %.3g of it (bisection); the "

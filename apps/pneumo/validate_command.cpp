@@ -11,8 +11,11 @@
 #include "cli_checks.hpp"
 #include "commands.hpp"
 #include "stage_commands.hpp"
+#include "verdicts.hpp"
+#include "pneumo/model/certificate_block.hpp"
 #include "pneumo/model/errors.hpp"
 #include "pneumo/model/json_io.hpp"
+#include "pneumo/model/validation_block.hpp"
 #include "pneumo/rig/rig_params.hpp"
 #include "pneumo/validate/junit.hpp"
 #include "pneumo/validate/metric_table.hpp"
@@ -43,72 +46,71 @@ std::string CommandLine(const ValidateArgs& a) {
   return c;
 }
 
+// The gains file's two blocks, read once (std::nullopt when absent).
+struct Blocks {
+  std::optional<model::CertificateBlock> certificate;
+  std::optional<model::ValidationBlock> validation;
+};
+
+Blocks ReadBlocks(const model::Gains& gains, const std::string& path) {
+  return {model::CertificateOf(gains, path), model::ValidationOf(gains, path)};
+}
+
 // The box and where it came from: --box, else the box the validation block covered, else the
 // certificate's box x box_fraction, else Table I.
-model::UncertaintyBox ChooseBox(const ValidateArgs& args, const model::Gains& gains,
-                                std::string* source) {
+model::UncertaintyBox ChooseBox(const ValidateArgs& args, const Blocks& blocks, std::string* source) {
   if (!args.box_path.empty()) {
     *source = "--box " + args.box_path;
-    if (!gains.certificate.is_null()) *source += " (instead of the certificate's box)";
+    if (blocks.certificate) *source += " (instead of the certificate's box)";
     return model::ReadBox(args.box_path);
   }
   // What an earlier validation covered (tune validates the whole box and the envelope, which
   // its certificate, often box_fraction 0, does not describe).
-  if (gains.validation.is_object() && gains.validation.contains("box")) {
-    *source = "the validation block's box (" + gains.validation.value("box_source", std::string("?")) + ")";
-    return model::BoxFromJson(gains.validation.at("box"), args.gains_path, "/validation/box");
+  if (blocks.validation) {
+    *source = "the validation block's box (" + blocks.validation->box_source + ")";
+    return blocks.validation->box;
   }
-  if (gains.certificate.is_object() && gains.certificate.contains("box")) {
-    const model::UncertaintyBox box =
-        model::BoxFromJson(gains.certificate.at("box"), args.gains_path, "/certificate/box");
-    double fraction = 1.0;
-    if (gains.certificate.contains("box_fraction")) {
-      const auto& f = gains.certificate.at("box_fraction");
-      if (!f.is_number() || !(f.get<double>() > 0.0))
-        throw model::FormatError(args.gains_path + ": /certificate/box_fraction: expected a positive number");
-      fraction = f.get<double>();
-    }
+  if (const auto& c = blocks.certificate) {
+    if (!(c->box_fraction > 0.0))
+      throw model::FormatError(args.gains_path + ": /certificate/box_fraction: 0 (the nominal model alone): "
+                               "give the box to validate over with --box");
     char text[96];
-    std::snprintf(text, sizeof text, "the certificate's box x box_fraction %.4g", fraction);
+    std::snprintf(text, sizeof text, "the certificate's box x box_fraction %.4g", c->box_fraction);
     *source = text;
-    return validate::ScaledBox(box, fraction);
+    return validate::ScaledBox(c->box, c->box_fraction);
   }
   *source = "Table I (no certificate box, no --box)";
   return model::UncertaintyBox{};
 }
 
-// The certificate's trajectory, null when it records none.
-const nlohmann::json* CertificateTrajectory(const model::Gains& gains) {
-  const nlohmann::json& c = gains.certificate;
-  if (c.is_object() && c.contains("details") && c.at("details").is_object() &&
-      c.at("details").contains("trajectory"))
-    return &c.at("details").at("trajectory");
-  return nullptr;
-}
-
-std::string TrajectorySource(const ValidateArgs& args, const model::Gains& gains) {
+std::string TrajectorySource(const ValidateArgs& args, const Blocks& blocks) {
   if (!args.trajectory_path.empty()) return args.trajectory_path;
-  if (gains.validation.is_object() && gains.validation.contains("trajectory")) return "the validation block's";
-  return CertificateTrajectory(gains) ? "the certificate's" : "the paper's";
+  if (blocks.validation && blocks.validation->trajectory) return "the validation block's";
+  return blocks.certificate && blocks.certificate->trajectory ? "the certificate's" : "the paper's";
 }
 
 // --trajectory, else the one the validation block ran, else the one the certificate was computed
 // for, else the paper's.
-model::Trajectory ChooseTrajectory(const ValidateArgs& args, const model::Gains& gains) {
+model::Trajectory ChooseTrajectory(const ValidateArgs& args, const model::Gains& gains, const Blocks& blocks) {
   if (!args.trajectory_path.empty()) return model::ReadTrajectory(args.trajectory_path);
-  if (gains.validation.is_object() && gains.validation.contains("trajectory"))
-    return model::TrajectoryFromJson(gains.validation.at("trajectory"), args.gains_path + ": /validation/trajectory");
-  if (const nlohmann::json* t = CertificateTrajectory(gains))
-    return model::TrajectoryFromJson(*t, args.gains_path + ": /certificate/details/trajectory");
+  if (blocks.validation && blocks.validation->trajectory) return *blocks.validation->trajectory;
+  if (blocks.certificate && blocks.certificate->trajectory) return *blocks.certificate->trajectory;
   return model::PaperTrajectory(gains.model.geometry.stroke_m);
 }
 
-validate::Scenario MakeScenario(const ValidateArgs& args, const model::Gains& gains,
+// What validate reruns of a block that no longer binds the gains is still what was run (its box,
+// its trajectory): say so, the new block replaces it.
+void NoteStaleBlocks(const model::Gains& gains, const std::string& path) {
+  for (const std::string& stale : StaleBlocks(gains, path))
+    std::printf("STALE (says nothing of these gains): %s\n", stale.c_str());
+}
+
+validate::Scenario MakeScenario(const ValidateArgs& args, const model::Gains& gains, const Blocks& blocks,
                                 std::string* box_source) {
   validate::Scenario s;
   s.gains = gains;
-  s.trajectory = ChooseTrajectory(args, gains);
-  s.box = ChooseBox(args, gains, box_source);
+  s.trajectory = ChooseTrajectory(args, gains, blocks);
+  s.box = ChooseBox(args, blocks, box_source);
   s.plant = args.plant == "rig" ? validate::PlantKind::kRig : validate::PlantKind::kModel;
   s.rig = args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
   return s;
@@ -153,24 +155,19 @@ void PrintSummary(const validate::ValidationResult& r, const validate::Spec& spe
 
 int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec& spec) {
   // Unless flags say otherwise, replay what the validation block says was run.
-  const nlohmann::json& v = gains.validation;
+  const Blocks blocks = ReadBlocks(gains, args.gains_path);
   std::string from_block;
-  if (v.is_object()) {
-    if (!args.given_runs && v.contains("sampling")) args.runs = v.at("sampling").at("random_runs").get<std::size_t>(), from_block += " runs";
-    if (!args.given_seed && v.contains("seed")) args.seed = v.at("seed").get<std::uint64_t>(), from_block += " seed";
-    if (!args.given_sampling && v.contains("sampling")) args.sampling = v.at("sampling").at("method").get<std::string>(), from_block += " sampling";
-    if (!args.given_plant && v.contains("plant")) args.plant = v.at("plant").get<std::string>(), from_block += " plant";
+  if (const auto& v = blocks.validation) {
+    if (!args.given_runs) args.runs = v->random_runs, from_block += " runs";
+    if (!args.given_seed) args.seed = v->seed, from_block += " seed";
+    if (!args.given_sampling) args.sampling = v->sampling_method, from_block += " sampling";
+    if (!args.given_plant) args.plant = v->plant, from_block += " plant";
+    if (v->trajectory && args.trajectory_path.empty()) from_block += " trajectory";
   }
+  NoteStaleBlocks(gains, args.gains_path);
   std::string box_source;
-  validate::Scenario scenario = MakeScenario(args, gains, &box_source);
-  if (v.is_object() && v.contains("box") && args.box_path.empty()) {
-    scenario.box = model::BoxFromJson(v.at("box"), args.gains_path, "/validation/box");
-    box_source = "the validation block's box";
-  }
-  if (v.is_object() && v.contains("trajectory") && args.trajectory_path.empty()) {
-    scenario.trajectory = model::TrajectoryFromJson(v.at("trajectory"), args.gains_path + ": /validation/trajectory");
-    from_block += " trajectory";
-  }
+  validate::Scenario scenario = MakeScenario(args, gains, blocks, &box_source);
+  if (blocks.validation && args.box_path.empty()) box_source = "the validation block's box";
   scenario.metrics.sliding_band_m_s = spec.sliding_band_m_s;
   validate::SamplingOptions sampling{args.runs, args.seed, validate::ParseSamplingMethod(args.sampling), true};
   const validate::SamplePlan plan(scenario.box, sampling);
@@ -204,8 +201,10 @@ int RunValidate(const ValidateArgs& args) {
   const validate::Spec spec = args.spec_path.empty() ? validate::DefaultSpec() : validate::ReadSpec(args.spec_path);
   if (args.replay) return RunReplay(args, gains, spec);
 
+  const Blocks blocks = ReadBlocks(gains, args.gains_path);
+  NoteStaleBlocks(gains, args.gains_path);
   std::string box_source;
-  const validate::Scenario scenario = MakeScenario(args, gains, &box_source);
+  const validate::Scenario scenario = MakeScenario(args, gains, blocks, &box_source);
   validate::ValidationOptions options;
   options.sampling = {args.runs, args.seed, validate::ParseSamplingMethod(args.sampling), true};
   options.threads = args.threads > 0 ? args.threads
@@ -228,7 +227,7 @@ int RunValidate(const ValidateArgs& args) {
               box_source.c_str(), Percent(b.mass_rel).c_str(), Percent(b.viscous_rel).c_str(),
               Percent(b.dry_friction_rel).c_str(), Percent(b.phi_rel).c_str(), Percent(b.psi_rel).c_str(),
               gains.model.mechanics.mass_kg * (1 - b.mass_rel), gains.model.mechanics.mass_kg * (1 + b.mass_rel));
-  std::printf("trajectory: %s, %zu segments, %.3g s\n", TrajectorySource(args, gains).c_str(),
+  std::printf("trajectory: %s, %zu segments, %.3g s\n", TrajectorySource(args, blocks).c_str(),
               r.scenario.trajectory.segments().size(), r.scenario.trajectory.duration_s());
   PrintSummary(r, spec);
 

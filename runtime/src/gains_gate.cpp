@@ -3,7 +3,10 @@
 #include <cmath>
 #include <sstream>
 
+#include "pneumo/model/binding.hpp"
+#include "pneumo/model/certificate_block.hpp"
 #include "pneumo/model/errors.hpp"
+#include "pneumo/model/validation_block.hpp"
 
 namespace pneumo::runtime {
 namespace {
@@ -49,42 +52,24 @@ void RequireFiniteModel(const std::string& name, const model::Model& m) {
   if (!(m.mechanics.mass_kg > 0.0)) Refuse(name, "/model/mechanics/mass_kg: must be positive");
 }
 
-const nlohmann::json* Member(const nlohmann::json& j, const char* key) {
-  if (!j.is_object()) return nullptr;
-  const auto it = j.find(key);
-  return it == j.end() ? nullptr : &*it;
-}
-
-// Empty when the block makes its statement, else "/pointer what". A certificate that does not
-// hold is a statement too ("eq. 18 proves nothing here"): `proof` says which.
-std::string CertificateProblem(const model::Gains& g, std::string* proof) {
+// Empty when the block makes its statement about these very gains, else "/pointer what". A
+// certificate that does not hold is a statement too ("eq. 18 proves nothing here"): `proof` says
+// which. A malformed block is not a problem to waive but a bad file: the reader throws.
+std::string CertificateProblem(const model::Gains& g, const std::string& name, std::string* proof) {
   if (g.certificate.is_null()) return "/certificate: missing (no statement of what eq. 18 proves)";
-  if (!g.certificate.is_object()) return "/certificate: expected an object";
-  const nlohmann::json* holds = Member(g.certificate, "holds");
-  if (!holds) return "/certificate/holds: missing";
-  if (!holds->is_boolean()) return "/certificate/holds: expected true or false";
-  const nlohmann::json* fraction = Member(g.certificate, "box_fraction");
-  if (holds->get<bool>()) {
-    if (fraction && !fraction->is_number()) return "/certificate/box_fraction: expected a number";
-    *proof = "convergence proven by eq. 18 on " + (fraction ? Number(fraction->get<double>()) : std::string("1")) +
-             " of the certificate's box";
-  } else {
-    *proof = "convergence not proven: eq. 18 does not hold for these gains (the validation is all there is)";
-  }
+  const model::CertificateBlock c = model::CertificateFromJson(g.certificate, name);
+  if (std::string stale = model::BindingProblem(c.binds, g, "certificate"); !stale.empty()) return stale;
+  *proof = c.holds ? "convergence proven by eq. 18 on " + Number(c.box_fraction) + " of the certificate's box"
+                   : "convergence not proven: eq. 18 does not hold for these gains (the validation is all there is)";
   return {};
 }
 
-std::string ValidationProblem(const model::Gains& g) {
+std::string ValidationProblem(const model::Gains& g, const std::string& name) {
   if (g.validation.is_null()) return "/validation: missing (the gains were not validated)";
-  if (!g.validation.is_object()) return "/validation: expected an object";
-  for (const char* key : {"passed", "pass"}) {
-    if (const nlohmann::json* v = Member(g.validation, key)) {
-      if (!v->is_boolean()) return std::string("/validation/") + key + ": expected true or false";
-      if (!v->get<bool>()) return std::string("/validation/") + key + " is false";
-      return {};
-    }
-  }
-  return "/validation/passed: missing";
+  const model::ValidationBlock v = model::ValidationFromJson(g.validation, name);
+  if (std::string stale = model::BindingProblem(v.binds, g, "validation"); !stale.empty()) return stale;
+  if (!v.passed) return "/validation/passed is false";
+  return {};
 }
 
 }  // namespace
@@ -123,8 +108,8 @@ GateResult CheckGains(const model::Gains& gains, const std::string& name,
   RequireFiniteModel(name, gains.model);
 
   GateResult result;
-  const std::string certificate = CertificateProblem(gains, &result.proof);
-  const std::string validation = ValidationProblem(gains);
+  const std::string certificate = CertificateProblem(gains, name, &result.proof);
+  const std::string validation = ValidationProblem(gains, name);
   result.accepted = certificate.empty() && validation.empty();
   for (const std::string& problem : {certificate, validation}) {
     if (problem.empty()) continue;

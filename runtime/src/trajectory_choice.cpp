@@ -2,16 +2,15 @@
 
 #include "pneumo/model/errors.hpp"
 #include "pneumo/model/json_io.hpp"
+#include "pneumo/model/validation_block.hpp"
 
 namespace pneumo::runtime {
 namespace {
 
 // The trajectory of the validation block, when it has one.
 std::optional<model::Trajectory> Validated(const model::Gains& gains, const std::string& name) {
-  if (!gains.validation.is_object()) return std::nullopt;
-  const auto it = gains.validation.find("trajectory");
-  if (it == gains.validation.end() || it->is_null()) return std::nullopt;
-  return model::TrajectoryFromJson(*it, name + ": /validation/trajectory");
+  if (gains.validation.is_null()) return std::nullopt;
+  return model::ValidationFromJson(gains.validation, name).trajectory;
 }
 
 }  // namespace

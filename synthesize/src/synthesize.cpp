@@ -1,5 +1,6 @@
 // The synthesis pipeline: domain, certified gain model, feasibility (bisection on the box fraction
 // when the full box has no gains), gain search, direct certification of the chosen gains.
+#include "pneumo/model/binding.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/synthesize/synthesize.hpp"
 
@@ -84,6 +85,7 @@ SynthesizeResult Synthesize(const model::Model& nominal, const model::Uncertaint
   result.gains.certificate = ToJson(cert, nominal);
   // The bounds depend on the reference's derivatives: validate reruns the same trajectory.
   result.gains.certificate["details"]["trajectory"] = model::ToJson(trajectory);
+  result.gains.certificate["binds"] = model::BindingJson(result.gains);  // what it was computed for
   if (cert.holds) {
     message << "Certified gains for box fraction " << rho << ": alpha_m = " << settings.alpha_m
             << ", alpha_M = " << settings.alpha_M << " m/s^3, lambda = " << settings.lambda_per_s

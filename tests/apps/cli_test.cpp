@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "pneumo/model/binding.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/log_io.hpp"
 #include "support/run_command.hpp"
@@ -19,6 +20,7 @@
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 using pneumo::test::Output;
 using pneumo::test::RunCommand;
@@ -155,6 +157,8 @@ TEST(SynthesizeThenValidate, CertifiedGainsPassOverTheirBoxAndFailOverTableI) {
                               " --trajectory " + kData + "/trajectory_gentle.json --domain tube -o " + gains);
   ASSERT_EQ(s.exit_code, 0) << s.out;
   EXPECT_EQ(pneumo::model::ReadGains(gains).certificate.at("box_fraction").get<double>(), 1.0) << s.out;
+  EXPECT_EQ(pneumo::model::ReadGains(gains).certificate.at("binds").at("sha256"),
+            pneumo::model::BoundSha256(pneumo::model::ReadGains(gains)));
 
   const Output v = RunCommand(kPneumo + " validate " + gains + " --runs 200 --no-write");
   EXPECT_EQ(v.exit_code, 0) << v.out;
@@ -165,6 +169,35 @@ TEST(SynthesizeThenValidate, CertifiedGainsPassOverTheirBoxAndFailOverTableI) {
                                "/box_table1.json --runs 50 --no-write");
   EXPECT_EQ(t1.exit_code, 1) << t1.out;
   EXPECT_THAT(t1.out, HasSubstr("verdict: FAIL"));
+}
+
+// Gains edited after synthesis: check-gains recomputes the bounds for the new gains but says the
+// file's certificate is stale and exits 1; validate says so before it reruns.
+TEST(CheckGains, NoticesACertificateStaleAfterAnEdit) {
+  const auto dir = TempDir();
+  const std::string box = (dir / "box.json").string(), gains = (dir / "gains.json").string();
+  std::ofstream(box) << R"({"schema": "pneumo.box/1", "viscous_rel": 0.03, "dry_friction_rel": 0.135,
+      "phi_rel": 0.0225, "psi_rel": 0.0075, "mass_rel": 0.075, "dry_friction_rate_N_per_s": 300.0})";
+  const Output s = RunCommand(kPneumo + " synthesize " + kData + "/nominal_model.json --box " + box +
+                              " --trajectory " + kData + "/trajectory_gentle.json --domain tube -o " + gains);
+  ASSERT_EQ(s.exit_code, 0) << s.out;
+  const Output fresh = RunCommand(kPneumo + " check-gains " + gains);
+  EXPECT_EQ(fresh.exit_code, 0) << fresh.out;
+  EXPECT_THAT(fresh.out, Not(HasSubstr("STALE")));
+
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(std::ifstream(gains));
+  const double alpha_m = j["controller"]["alpha_m"].get<double>();
+  j["controller"]["alpha_m"] = alpha_m * 1.25;
+  std::ofstream(gains) << j.dump(2);
+  const Output stale = RunCommand(kPneumo + " check-gains " + gains);
+  EXPECT_EQ(stale.exit_code, 1) << stale.out;
+  EXPECT_THAT(stale.out, HasSubstr("STALE (says nothing of these gains): " + gains +
+                                   ": /certificate/binds: alpha_m was edited after certification"));
+  EXPECT_THAT(stale.out, HasSubstr("the certificate block binds sha256 "));
+
+  const Output v = RunCommand(kPneumo + " validate " + gains + " --runs 2 --no-write");
+  EXPECT_THAT(v.out, HasSubstr("STALE (says nothing of these gains): " + gains +
+                               ": /certificate/binds: alpha_m was edited after certification"));
 }
 
 }  // namespace

@@ -202,6 +202,34 @@ TEST(EndToEnd, RefusesGainsWithoutACertificateBeforeAnyCommand) {
   EXPECT_FALSE(bench.ReceivedAnything()) << "not even a hello";
 }
 
+TEST(EndToEnd, RefusesTheForgedMinimalFileBeforeAnyCommand) {
+  const auto dir = pneumo::test::TestDir();
+  const std::string path = (dir / "forged.json").string();
+  nlohmann::json j = pneumo::model::ToJson(pneumo::test::HandTunedGains());
+  j["certificate"] = {{"holds", true}};
+  j["validation"] = {{"passed", true}};
+  std::ofstream(path) << j.dump();
+  Listener bench;
+  const Output r = RunCommand(kRun + " " + path + " --bench " + bench.url());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("forged.json: /certificate/method: missing required string"));
+  EXPECT_FALSE(bench.ReceivedAnything()) << "not even a hello";
+}
+
+TEST(EndToEnd, RefusesGainsEditedAfterValidation) {
+  const auto dir = pneumo::test::TestDir();
+  const std::string path = (dir / "edited.json").string();
+  pneumo::model::Gains g = pneumo::test::CertifiedGains();
+  g.controller.alpha_m = 25.0;
+  pneumo::model::WriteGains(path, g);
+  Listener bench;
+  const Output r = RunCommand(kRun + " " + path + " --bench " + bench.url());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("edited.json: /certificate/binds: alpha_m was edited after certification "
+                               "(the block was computed for 20, the file has 25)"));
+  EXPECT_FALSE(bench.ReceivedAnything()) << "not even a hello";
+}
+
 TEST(EndToEnd, RunsTheValidatedTrajectoryAndRefusesAnother) {
   const auto dir = pneumo::test::TestDir();
   pneumo::model::Gains g = pneumo::test::HandTunedGains();

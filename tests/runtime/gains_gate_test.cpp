@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "pneumo/model/binding.hpp"
 #include "pneumo/model/errors.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "runtime/runtime_test_support.hpp"
@@ -66,6 +67,7 @@ TEST(GainsGate, RunsValidatedGainsWithoutAProofAndSaysSo) {
 TEST(GainsGate, RefusesAFailedOrMissingValidation) {
   model::Gains g = test::CertifiedGains();
   g.validation["passed"] = false;
+  g.validation["verdict"]["pass"] = false;
   EXPECT_THAT(Refusal(g), HasSubstr("gains.json: /validation/passed is false"));
   g.validation = nullptr;
   EXPECT_THAT(Refusal(g), HasSubstr("gains.json: /validation: missing"));
@@ -92,6 +94,55 @@ TEST(GainsGate, AllowUnverifiedLetsHandTunedGainsThroughAndSaysWhat) {
   // ...but not another sample time.
   EXPECT_THAT(Refusal(test::HandTunedGains(), 0.002, {.allow_unverified = true}),
               HasSubstr("/controller/sample_time_s"));
+}
+
+TEST(GainsGate, RefusesGainsEditedAfterCheckingAndSaysWhatWasEdited) {
+  const std::string bound = model::BoundSha256(test::HandTunedGains());
+  model::Gains g = test::CertifiedGains();
+  g.controller.alpha_m = 25.0;
+  EXPECT_THAT(Refusal(g), HasSubstr("gains.json: /certificate/binds: alpha_m was edited after certification "
+                                    "(the block was computed for 20, the file has 25): the certificate block "
+                                    "binds sha256 " + bound + ", the gains hash to " + model::BoundSha256(g) +
+                                    " (--allow-unverified runs it anyway)"));
+  const GateResult r = CheckGains(g, "gains.json", 0.004, {.allow_unverified = true});
+  EXPECT_FALSE(r.accepted);
+  ASSERT_EQ(r.waived.size(), 2u);
+  EXPECT_THAT(r.waived[1], HasSubstr("gains.json: /validation/binds: alpha_m was edited after validation"));
+  EXPECT_THAT(r.waived[1], HasSubstr("the validation block binds sha256 " + bound));
+
+  g = test::CertifiedGains();
+  g.controller.lambda_per_s = 45.0;
+  EXPECT_THAT(Refusal(g), HasSubstr("lambda_per_s was edited after certification"));
+  g = test::CertifiedGains();
+  g.model.mechanics.viscous_N_s_per_m += 1.0;
+  EXPECT_THAT(Refusal(g), HasSubstr("/certificate/binds: the embedded model was edited after certification"));
+  // Checked again for the edited gains, both blocks bind them: accepted.
+  g = test::WithBoundBlocks(g);
+  EXPECT_EQ(Refusal(g), "(accepted)");
+}
+
+TEST(GainsGate, RefusesBlocksThatBindNothingOrAnotherHash) {
+  model::Gains g = test::CertifiedGains();
+  g.validation.erase("binds");
+  EXPECT_THAT(Refusal(g), HasSubstr("gains.json: /validation/binds: missing"));
+  g = test::CertifiedGains();
+  g.certificate["binds"]["sha256"] = std::string(64, '0');  // the record says the same gains
+  EXPECT_THAT(Refusal(g), HasSubstr("/certificate/binds: the embedded model was edited after certification: "
+                                    "the certificate block binds sha256 0000"));
+}
+
+TEST(GainsGate, TheForgedMinimalFileIsRefused) {
+  const auto path = test::TestDir() / "forged.json";
+  nlohmann::json j = model::ToJson(test::HandTunedGains());
+  j["certificate"] = {{"holds", true}};
+  j["validation"] = {{"passed", true}};
+  std::ofstream(path) << j.dump();
+  try {
+    (void)CheckGains(model::ReadGains(path.string()), path.string(), {.allow_unverified = true});
+    FAIL() << "accepted";
+  } catch (const model::FormatError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("forged.json: /certificate/method: missing required string"));
+  }
 }
 
 TEST(GainsGate, TheReaderRefusesAnotherSchema) {

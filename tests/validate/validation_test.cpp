@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "pneumo/model/atomic_file.hpp"
+#include "pneumo/model/binding.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/validate/junit.hpp"
 #include "pneumo/validate/metric_table.hpp"
@@ -157,6 +158,8 @@ TEST(Validation, BlockRoundTripsThroughReadGainsAndLeavesTheRestAlone) {
   EXPECT_EQ(back.validation.at("seed"), 7);
   EXPECT_EQ(back.validation.at("verdict").at("pass"), r.verdict.pass);
   EXPECT_EQ(back.validation.at("passed"), r.verdict.pass);  // the runtime gate reads this key
+  // Bound to the gains it ran: the file's controller and model.
+  EXPECT_EQ(back.validation.at("binds").at("sha256"), model::BoundSha256(back));
   EXPECT_EQ(back.certificate, original["certificate"]);
   nlohmann::json rewritten = model::ReadJsonFile(path);
   rewritten.erase("validation");

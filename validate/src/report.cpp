@@ -9,6 +9,7 @@
 
 #include "gnuplot.hpp"
 #include "pneumo/model/atomic_file.hpp"
+#include "pneumo/model/certificate_block.hpp"
 #include "pneumo/model/log_io.hpp"
 #include "pneumo/model/model_plant.hpp"
 #include "pneumo/validate/metric_table.hpp"
@@ -296,11 +297,11 @@ ReportOutcome WriteReport(const std::string& dir, const ValidationResult& r, con
      << sc.gains.controller.alpha_M << " m/s^3, lambda " << sc.gains.controller.lambda_per_s
      << " 1/s, Ts " << 1e3 * Ts << " ms, u_max " << sc.gains.controller.u_max_V << " V |\n";
   // What eq. 18 proves, stated beside (never merged with) what this validation shows.
-  const nlohmann::json& c = sc.gains.certificate;
+  const std::optional<model::CertificateBlock> c = model::CertificateOf(sc.gains, options.gains_path);
   md << "| certificate (eq. 18) | "
-     << (!c.is_object() ? std::string("none")
-         : c.value("holds", false) ? "convergence proven on " + F("%.3g", c.value("box_fraction", 1.0)) + " of its box"
-                                   : std::string("convergence not proven (eq. 18 does not hold for these gains)"))
+     << (!c ? std::string("none")
+         : c->holds ? "convergence proven on " + F("%.3g", c->box_fraction) + " of its box"
+                    : std::string("convergence not proven (eq. 18 does not hold for these gains)"))
      << " |\n";
   md << "| trajectory | " << sc.trajectory.segments().size() << " segments, "
      << F("%.4g s", sc.trajectory.duration_s()) << " |\n";

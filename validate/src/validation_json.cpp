@@ -1,6 +1,7 @@
 #include "pneumo/validate/validation_json.hpp"
 
 #include "pneumo/model/atomic_file.hpp"
+#include "pneumo/model/binding.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/validate/metric_table.hpp"
 
@@ -93,7 +94,9 @@ json ValidationBlock(const ValidationResult& r, const Spec& spec, const std::str
             {"counterexample", r.verdict.counterexample},
             {"reasons", r.verdict.reasons},
             {"rules", rules}}},
-          {"worst_case", worst_case}};
+          {"worst_case", worst_case},
+          // The gains this ran (model/binding.hpp): the gate refuses the block once they change.
+          {"binds", model::BindingJson(r.scenario.gains)}};
 }
 
 void WriteValidationIntoGains(const std::string& path, const json& block) {

@@ -1,8 +1,11 @@
 // The gate a gains file passes before the loop starts. The reader (model::ReadGains) has already
 // checked the schema and the types; this checks that the gains are fit to drive this bench:
 // finite values, a usable law (0 < alpha_m < alpha_M), the embedded model present, and - unless
-// allow_unverified - a validation block that passed (`passed` or `pass` true: the spec was shown
-// to hold) and a certificate block that states what eq. 18 proves (`holds` true or false). The
+// allow_unverified - a validation block that passed (`passed` true: the spec was shown to hold)
+// and a certificate block that states what eq. 18 proves (`holds` true or false), each bound to
+// these very gains: its `binds.sha256` must be the hash of the file's controller and model
+// (model/binding.hpp), so gains edited after checking, and hand-written blocks, are refused with
+// what was edited. A malformed block is a FormatError even with allow_unverified. The
 // spec shown is what the gate requires; the proof is reported as it is, never merged with it
 // (tuned gains often pass with no proof at all). Once the bench runs, its period must be within
 // a few % of the gains' (CheckSampleTime).
@@ -31,7 +34,8 @@ inline constexpr double kSampleTimeTolerance = 0.05;
 
 // Everything that needs no bench, so that a refusal comes before the first hello. Throws
 // model::FormatError "NAME: /json/path: what" naming the first field that fails, e.g.
-// "gains.json: /validation/passed is false".
+// "gains.json: /validation/passed is false", "gains.json: /validation/binds: alpha_m was edited
+// after validation (...)".
 GateResult CheckGains(const model::Gains& gains, const std::string& name,
                       const GateOptions& options);
 // Once the bench has started: "gains.json: /controller/sample_time_s: 0.005 s, but the bench

@@ -14,8 +14,10 @@
 //                  "failing_indices", "reasons", "rules": [ { "name", "metric", "max"/"min",
 //                  "failures", "worst_value", "worst_index" } ] },
 //     "worst_case": null | { "method", "simulations", "started_from", "sensor_seed",
-//                  "factors", "mass_kg", "metrics", "broken_rules" }
+//                  "factors", "mass_kg", "metrics", "broken_rules" },
+//     "binds": { "sha256", "covers", "controller" }  (model/binding.hpp: the gains it ran)
 //   }
+// model/validation_block.hpp reads it back (the fields that say what was run and what came out).
 // Metric values are SI (their names carry the unit). A sample is replayed with
 // `pneumo validate GAINS --replay INDEX` and the same runs, seed, sampling, plant and box.
 #pragma once
