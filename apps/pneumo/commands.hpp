@@ -20,5 +20,8 @@ Command AddCheckGainsCommand(CLI::App* app);
 Command AddValidateCommand(CLI::App* app);
 Command AddPipelineCommand(CLI::App* app);
 Command AddTuneCommand(CLI::App* app);
+Command AddKeygenCommand(CLI::App* app);
+Command AddSignCommand(CLI::App* app);
+Command AddVerifyCommand(CLI::App* app);
 
 }  // namespace pneumo::apps

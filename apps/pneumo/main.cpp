@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
       pneumo::apps::AddTuneCommand(&app),
       pneumo::apps::AddValidateCommand(&app),
       pneumo::apps::AddPipelineCommand(&app),
+      pneumo::apps::AddKeygenCommand(&app),
+      pneumo::apps::AddSignCommand(&app),
+      pneumo::apps::AddVerifyCommand(&app),
   };
   try {
     app.parse(argc, argv);

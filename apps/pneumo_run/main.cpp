@@ -21,6 +21,7 @@
 #include "pneumo/model/atomic_file.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/log_io.hpp"
+#include "pneumo/model/signature.hpp"
 #include "pneumo/model/trajectory.hpp"
 #include "pneumo/rig/rig_params.hpp"
 #include "pneumo/rig/virtual_rig.hpp"
@@ -45,6 +46,7 @@ struct Args {
   bool sim_real_time{false};
   bool allow_unverified{false};
   bool allow_other_trajectory{false};
+  std::string require_signature;  // a pneumo.public_key/1 file: run only gains it signed
 };
 
 void AskForRealTime() {
@@ -73,6 +75,16 @@ int Run(const Args& args) {
     } catch (const std::exception& e) {
       throw std::runtime_error(std::string("--log: ") + e.what() + " (nothing was sent to the bench)");
     }
+  }
+  // Before the gains are even looked at: signed by the key the operator trusts, or nothing runs.
+  if (!args.require_signature.empty()) {
+    const model::PublicKey key = model::ReadPublicKey(args.require_signature);
+    const model::SignatureCheck check =
+        model::VerifySignature(model::ReadJsonFile(args.gains_path), args.gains_path, key);
+    if (!check.good)
+      throw std::runtime_error("--require-signature " + args.require_signature + ": " + check.message +
+                               " (nothing was sent to the bench)");
+    std::printf("pneumo-run: %s\n", check.message.c_str());
   }
   const model::Gains gains = model::ReadGains(args.gains_path);
   std::optional<model::Trajectory> given;
@@ -200,6 +212,10 @@ int main(int argc, char** argv) {
   app.add_flag("--allow-unverified", args.allow_unverified,
                "Run gains without a holding certificate or a passed validation (hand-tuned); "
                "written in the log as 'unverified: true'");
+  app.add_option("--require-signature", args.require_signature,
+                 "Run only gains signed by this key (pneumo.public_key/1, from pneumo keygen; "
+                 "pneumo sign signs)")
+      ->check(CLI::ExistingFile);
   app.footer(
       "Examples:\n"
       "  pneumo-run out/pipeline/gains.json --bench sim --log run.csv\n"

@@ -42,10 +42,10 @@ void CheckWritable(const std::string& path) {
   ::unlink(tmp.c_str());
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& contents) {
+void WriteFileAtomically(const std::string& path, const std::string& contents, unsigned mode) {
   const std::string tmp = TemporaryPathFor(path);
   // O_EXCL: never write through a stale file or a symlink someone left under the temporary name.
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, static_cast<mode_t>(mode));
   if (fd < 0) throw std::runtime_error("cannot write '" + path + "': " + ErrnoText());
 
   const auto fail = [&](const std::string& what) {

@@ -200,4 +200,31 @@ TEST(CheckGains, NoticesACertificateStaleAfterAnEdit) {
                                ": /certificate/binds: alpha_m was edited after certification"));
 }
 
+TEST(Signing, KeygenSignVerifyAndATamperedFile) {
+  const auto dir = TempDir();
+  const std::string key = (dir / "ci").string(), gains = (dir / "gains.json").string();
+  std::filesystem::copy_file(kData + "/gains_hand_tuned.json", gains);
+  const Output k = RunCommand(kPneumo + " keygen " + key);
+  ASSERT_EQ(k.exit_code, 0) << k.out;
+  EXPECT_THAT(k.out, HasSubstr("ci.key (mode 0600"));
+  EXPECT_EQ(RunCommand(kPneumo + " keygen " + key).exit_code, 2) << "never overwrites a key";
+
+  const Output before = RunCommand(kPneumo + " verify " + gains + " --pub " + key + ".pub");
+  EXPECT_EQ(before.exit_code, 1) << before.out;
+  EXPECT_THAT(before.out, HasSubstr(gains + ": not signed"));
+  const Output s = RunCommand(kPneumo + " sign " + gains + " --key " + key + ".key");
+  ASSERT_EQ(s.exit_code, 0) << s.out;
+  const Output good = RunCommand(kPneumo + " verify " + gains + " --pub " + key + ".pub");
+  EXPECT_EQ(good.exit_code, 0) << good.out;
+  EXPECT_THAT(good.out, HasSubstr(gains + ": good signature by key "));
+  EXPECT_NO_THROW((void)pneumo::model::ReadGains(gains)) << "still a gains file";
+
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(std::ifstream(gains));
+  j["model"]["mechanics"]["mass_kg"] = 28.0;
+  std::ofstream(gains) << j.dump(2);
+  const Output bad = RunCommand(kPneumo + " verify " + gains + " --pub " + key + ".pub");
+  EXPECT_EQ(bad.exit_code, 1) << bad.out;
+  EXPECT_THAT(bad.out, HasSubstr("does not match the file: it was edited after signing"));
+}
+
 }  // namespace

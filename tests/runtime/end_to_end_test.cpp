@@ -17,6 +17,7 @@
 
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/log_io.hpp"
+#include "pneumo/model/signature.hpp"
 #include "runtime/runtime_test_support.hpp"
 #include "support/run_command.hpp"
 
@@ -228,6 +229,45 @@ TEST(EndToEnd, RefusesGainsEditedAfterValidation) {
   EXPECT_THAT(r.out, HasSubstr("edited.json: /certificate/binds: alpha_m was edited after certification "
                                "(the block was computed for 20, the file has 25)"));
   EXPECT_FALSE(bench.ReceivedAnything()) << "not even a hello";
+}
+
+TEST(EndToEnd, RequireSignatureRunsOnlyGainsThatKeySigned) {
+  namespace m = pneumo::model;
+  const auto dir = pneumo::test::TestDir();
+  const std::string ci = (dir / "ci").string(), other = (dir / "other").string();
+  (void)m::WriteNewKeyPair(ci);
+  (void)m::WriteNewKeyPair(other);
+  const std::string ci_id = m::ReadPublicKey(ci + ".pub").key_id;
+  const nlohmann::json unsigned_gains = m::ToJson(pneumo::test::CertifiedGains());
+  const auto write = [&](const std::string& name, const nlohmann::json& j) {
+    const std::string path = (dir / name).string();
+    m::WriteJsonFile(path, j);
+    return path;
+  };
+  nlohmann::json by_ci = unsigned_gains, by_other = unsigned_gains;
+  by_ci["signature"] = m::SignatureBlock(by_ci, m::ReadSecretKey(ci + ".key"));
+  by_other["signature"] = m::SignatureBlock(by_other, m::ReadSecretKey(other + ".key"));
+  nlohmann::json edited = by_ci;
+  edited["controller"]["lambda_per_s"] = 31.0;
+  const std::string flag = " --require-signature " + ci + ".pub --bench ";
+
+  struct Refused {
+    std::string file, message;
+  };
+  for (const Refused& c : {Refused{write("unsigned.json", unsigned_gains), "not signed (no /signature block)"},
+                           Refused{write("other.json", by_other), "signed by key "},
+                           Refused{write("edited.json", edited), "the signature by key " + ci_id + " does not match the file: it was edited after signing"}}) {
+    Listener bench;
+    const Output r = RunCommand(kRun + " " + c.file + " --allow-unverified" + flag + bench.url());
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_THAT(r.out, HasSubstr(c.file + ": " + c.message)) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("(nothing was sent to the bench)"));
+    EXPECT_FALSE(bench.ReceivedAnything()) << c.file << ": not even a hello";
+  }
+  const std::string good = write("signed.json", by_ci);
+  const Output r = RunCommand(kRun + " " + good + flag + "sim");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("pneumo-run: " + good + ": good signature by key " + ci_id));
 }
 
 TEST(EndToEnd, RunsTheValidatedTrajectoryAndRefusesAnother) {

@@ -6,8 +6,10 @@
 
 namespace pneumo::model {
 
-// Throws std::runtime_error naming the path when the file cannot be written.
-void WriteFileAtomically(const std::string& path, const std::string& contents);
+// Throws std::runtime_error naming the path when the file cannot be written. `mode` is that of
+// the new file (before the umask): 0600 for a secret key, readable by its owner only.
+void WriteFileAtomically(const std::string& path, const std::string& contents,
+                         unsigned mode = 0666);
 
 // Checks, before work whose result would be lost, that WriteFileAtomically(path) can succeed:
 // the directory exists and a file can be created in it (a temporary one, removed at once), and
