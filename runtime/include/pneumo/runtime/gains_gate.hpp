@@ -19,7 +19,7 @@
 namespace pneumo::runtime {
 
 struct GateOptions {
-  bool allow_unverified{false};  // hand-tuned gains: certificate and validation not required
+  bool allow_unverified{false};  // hand-tuned or edited gains: blocks and bindings not required
 };
 
 struct GateResult {
