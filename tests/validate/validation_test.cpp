@@ -9,10 +9,12 @@
 #include <gtest/gtest.h>
 
 #include "pneumo/model/atomic_file.hpp"
+#include "pneumo/model/binding.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/validate/junit.hpp"
 #include "pneumo/validate/metric_table.hpp"
 #include "pneumo/validate/validation_json.hpp"
+#include "support/gains_blocks.hpp"
 
 namespace pneumo::validate {
 namespace {
@@ -138,7 +140,7 @@ TEST(Validation, BlockRoundTripsThroughReadGainsAndLeavesTheRestAlone) {
   fs::create_directories(dir);
   const std::string path = (dir / "gains.json").string();
   nlohmann::json original = model::ReadJsonFile(kHandTuned);
-  original["certificate"] = {{"method", "test"}, {"holds", false}};
+  original["certificate"] = test::CertificateFor(model::GainsFromJson(original, kHandTuned), false);
   model::WriteJsonFile(path, original);
 
   Scenario s = HandTuned();
@@ -156,6 +158,8 @@ TEST(Validation, BlockRoundTripsThroughReadGainsAndLeavesTheRestAlone) {
   EXPECT_EQ(back.validation.at("seed"), 7);
   EXPECT_EQ(back.validation.at("verdict").at("pass"), r.verdict.pass);
   EXPECT_EQ(back.validation.at("passed"), r.verdict.pass);  // the runtime gate reads this key
+  // Bound to the gains it ran: the file's controller and model.
+  EXPECT_EQ(back.validation.at("binds").at("sha256"), model::BoundSha256(back));
   EXPECT_EQ(back.certificate, original["certificate"]);
   nlohmann::json rewritten = model::ReadJsonFile(path);
   rewritten.erase("validation");
