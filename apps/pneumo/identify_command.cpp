@@ -147,8 +147,8 @@ Command AddIdentifyCommand(CLI::App* app) {
       ->check(CLI::ExistingFile);
   auto* volumes = cmd->add_option(
       "--dead-volumes", args->dead_volumes,
-      "auto: estimated when the data determine them (relative sd < 10 %), else fixed at the "
-      "initial model's, saying so; free; fixed")
+      "fixed: at the initial model's values; auto: estimated when the data determine them "
+      "(relative sd < 10 %), else fixed, saying why; free: estimated")
       ->check(CLI::IsMember({"auto", "free", "fixed"}))
       ->capture_default_str();
   cmd->add_flag("--free-dead-volumes", args->free_dead_volumes, "the same as --dead-volumes free")

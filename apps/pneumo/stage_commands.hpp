@@ -16,7 +16,7 @@ struct IdentifyArgs {
   std::vector<std::string> flows;
   std::vector<std::string> validate_on;
   bool free_dead_volumes{false};  // shorthand for dead_volumes "free"
-  std::string dead_volumes{"auto"};
+  std::string dead_volumes{"fixed"};
   bool autodiff{false};
   std::string box_out;
   std::string plot_dir;

@@ -1,4 +1,4 @@
-// Dead volumes by default: estimated when the logs determine them, else fixed at the initial
+// Dead volumes with --dead-volumes auto: estimated when the logs determine them, else fixed at the initial
 // model's with the reason. Against the virtual rig's own volumes (1e-5 m^3 each) and its k (1.2).
 #include <cmath>
 #include <cstdio>
@@ -15,6 +15,12 @@ namespace {
 
 using ::testing::HasSubstr;
 
+IdentifyOptions Auto() {
+  IdentifyOptions o;
+  o.dead_volumes = DeadVolumes::kAuto;
+  return o;
+}
+
 // The datasheet model with dead volumes three times too large: fixed there, k absorbs the error.
 model::Model WrongVolumes(const rig::RigParams& params) {
   model::Model m = test::PerturbedInitial(params);
@@ -23,12 +29,12 @@ model::Model WrongVolumes(const rig::RigParams& params) {
   return m;
 }
 
-TEST(IdentifyDeadVolumes, AreEstimatedByDefaultWhenTheLogsDetermineThem) {
+TEST(IdentifyDeadVolumes, AutoEstimatesThemWhenTheLogsDetermineThem) {
   const rig::RigParams params = rig::DefaultRigParams();
   const std::vector<NamedLog> logs = {test::RigTrackingLog(params, 17.0, 1.0, 12.0, 21),
                                       test::RigTrackingLog(params, 37.0, 1.0, 12.0, 22)};
   const IdentifyResult r =
-      Identify(logs, WrongVolumes(params), test::RigFlowBench(params), IdentifyOptions{});
+      Identify(logs, WrongVolumes(params), test::RigFlowBench(params), Auto());
   ASSERT_TRUE(r.ok()) << r.message;
   std::printf("%s; k %.4f, V0 %.3g / %.3g\n", r.dead_volumes_note.c_str(), r.model.gas.polytropic_k,
               r.model.geometry.dead_volume_P_m3, r.model.geometry.dead_volume_N_m3);
@@ -43,13 +49,13 @@ TEST(IdentifyDeadVolumes, AreEstimatedByDefaultWhenTheLogsDetermineThem) {
 
 // Motion within +-1 cm of mid-stroke: the chamber volumes barely change, so V0 and k are one
 // direction for the data. Auto must not trust that estimate.
-TEST(IdentifyDeadVolumes, AreFixedWithTheReasonWhenTheLogsDoNotDetermineThem) {
+TEST(IdentifyDeadVolumes, AutoFixesThemWithTheReasonWhenTheLogsDoNotDetermineThem) {
   const rig::RigParams params = rig::DefaultRigParams();
   const std::vector<NamedLog> logs = {
       test::RigTrackingLog(params, 17.0, 1.0, 12.0, 31, /*amplitude_m=*/0.01),
       test::RigTrackingLog(params, 37.0, 1.0, 12.0, 32, /*amplitude_m=*/0.01)};
   const model::Model initial = test::PerturbedInitial(params);
-  const IdentifyResult r = Identify(logs, initial, test::RigFlowBench(params), IdentifyOptions{});
+  const IdentifyResult r = Identify(logs, initial, test::RigFlowBench(params), Auto());
   std::printf("%s\n", r.dead_volumes_note.c_str());
   EXPECT_FALSE(r.dead_volumes_estimated) << r.dead_volumes_note;
   EXPECT_THAT(r.dead_volumes_note, HasSubstr("fixed at the initial model's 1e-05 / 1e-05 m^3: "

@@ -79,7 +79,7 @@ struct IdentifyOptions {
   int max_flow_degree{5};
   double degree_tolerance{0.002};  // relative excess of CV RMS over the best that is accepted
   int cv_folds{5};                // contiguous blocks of every log
-  DeadVolumes dead_volumes{DeadVolumes::kAuto};
+  DeadVolumes dead_volumes{DeadVolumes::kFixed};  // kAuto is not yet the default: see README
   double dead_volume_max_rel_sd{0.1};
   double segment_length_s{0.15};  // multiple-shooting segment length
   // Largest RK4 step inside the residuals and simulations; shorter where the start model's
