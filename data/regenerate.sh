@@ -28,8 +28,8 @@ mkdir -p logs
 # records its solver time, so these two differ from run to run in that number only): the
 # tune tests and benchmark start from them.
 pneumo="$(cd "$(dirname "${rig}")" && pwd)/pneumo"
-# Dead volumes fixed at the datasheet's (the rig's own 1e-5 m^3): the tune tests' reference was
-# made so; identify's default (auto) estimates them here, 12-15 % high, with k 1.207.
+# Dead volumes fixed at the datasheet's (the rig's own 1e-5 m^3), identify's default, said
+# explicitly: --dead-volumes auto estimates them here 12-15 % high, with k 1.207.
 "${pneumo}" identify logs/tracking_17kg.csv logs/tracking_27kg.csv --initial nominal_model.json \
   --flow flow_bench_P.csv flow_bench_N.csv --dead-volumes fixed \
   --box-out identified_box.json -o identified_model.json >/dev/null
