@@ -1,5 +1,6 @@
 #include "json_fields.hpp"
 #include "pneumo/model/json_io.hpp"
+#include "pneumo/model/limits.hpp"
 
 namespace pneumo::model {
 
@@ -17,6 +18,15 @@ UncertaintyBox BoxFromJson(const nlohmann::json& j,
   box.psi_rel = root.InRange("psi_rel", 0.0, 1.0, kOpen);
   box.mass_rel = root.InRange("mass_rel", 0.0, 1.0, kOpen);
   box.dry_friction_rate_N_per_s = root.NonNegative("dry_friction_rate_N_per_s");
+  // Friction levels are at most limits::kMaxForceN; reaching it within a millisecond is the
+  // fastest change that means anything at a sample time of 0.1 ms or more.
+  (void)root.Within("dry_friction_rate_N_per_s", 0.0, 1e3 * limits::kMaxForceN, "at most 1 MN per ms");
+  // formats.md: readers that predate phi_abs_kg_per_s refuse a box that has it non-zero.
+  if (root.Has("phi_abs_kg_per_s") && root.Number("phi_abs_kg_per_s") != 0.0) {
+    root.Fail("phi_abs_kg_per_s",
+              "an absolute bound on the leakage flow is not supported by this reader (formats.md: "
+              "refused rather than ignored); only 0 is accepted");
+  }
   return box;
 }
 

@@ -35,7 +35,8 @@ std::vector<std::string_view> SplitLines(std::string_view text) {
 // For messages: the offending text, shortened so a binary file does not flood the terminal.
 std::string Quote(std::string_view s) {
   constexpr std::size_t kMax = 40;
-  std::string out = "'" + std::string(s.substr(0, kMax));
+  std::string out = "'";  // appended piece by piece (GCC 12's false -Wrestrict on "x" + string)
+  out += s.substr(0, kMax);
   if (s.size() > kMax) out += "...";
   return out + "'";
 }
@@ -189,6 +190,20 @@ void ParseRow(std::string_view row,
                           ": expected a finite number, found " + Quote(field));
     }
     value = value * b.unit.multiply / b.unit.divide;
+    // Finite in the file may overflow in SI: 1e306 kPa is +inf Pa.
+    if (!std::isfinite(value)) {
+      throw FormatError(Location(name, line, std::string(specs[s].name)) +
+                        ": expected a finite number, found " + Quote(field) + " " +
+                        std::string(b.unit.name) + ", not finite in " +
+                        std::string(specs[s].units[0].name));
+    }
+    if (std::abs(value) > specs[s].max_abs) {
+      const std::string si_unit(specs[s].units[0].name);
+      throw FormatError(Location(name, line, std::string(specs[s].name)) + ": " +
+                        FormatDouble(value) + " " + si_unit + " is out of range: |" +
+                        std::string(specs[s].name) + "| <= " + FormatDouble(specs[s].max_abs) +
+                        " " + si_unit + " (" + std::string(specs[s].why) + ")");
+    }
     std::vector<double>& column = table->columns[s];
     switch (specs[s].check) {
       case ColumnCheck::kNone:
@@ -273,6 +288,7 @@ CsvTable ParseCsvTable(std::string_view text,
     throw FormatError(Location(name, header_line, "") + ": header but no data rows");
   }
   for (auto& column : table.columns) column.reserve(last - i - 1);
+  table.first_data_line = static_cast<int>(i + 2);
   RowState state;
   std::vector<std::string_view> fields;
   fields.reserve(field_count);
@@ -295,6 +311,21 @@ std::optional<double> MetadataNumber(const CsvTable& table,
   if (ParseNumber(m->value, &value) != NumberStatus::kOk) {
     throw FormatError(Location(name, m->line, "") + ": metadata key '" + m->key +
                       "': expected a finite number, found " + Quote(m->value));
+  }
+  return value;
+}
+
+std::optional<double> MetadataInRange(const CsvTable& table, std::string_view key,
+                                      const std::string& name, double lower, double upper,
+                                      bool lower_open, std::string_view why) {
+  const std::optional<double> value = MetadataNumber(table, key, name);
+  if (!value) return value;
+  const bool ok = (lower_open ? *value > lower : *value >= lower) && *value <= upper;
+  if (!ok) {
+    const CsvMetadataLine* m = FindUnique(table, key, name);
+    throw FormatError(Location(name, m->line, "") + ": metadata key '" + m->key + "': must be in " +
+                      (lower_open ? "(" : "[") + FormatDouble(lower) + ", " + FormatDouble(upper) +
+                      "], found " + Quote(m->value) + " (" + std::string(why) + ")");
   }
   return value;
 }

@@ -36,6 +36,9 @@ struct CsvColumnSpec {
   std::span<const CsvUnit> units;
   Presence presence{Presence::kRequired};
   ColumnCheck check{ColumnCheck::kNone};
+  // |value| in SI (after the unit's scaling) must not exceed this; `why` says what the bound is.
+  double max_abs{1.0e300};
+  std::string_view why{};
 };
 
 struct CsvMetadataLine {
@@ -47,6 +50,7 @@ struct CsvMetadataLine {
 struct CsvTable {
   std::vector<CsvMetadataLine> metadata;     // file order
   std::vector<std::vector<double>> columns;  // one per spec, SI; empty for an absent optional
+  int first_data_line{};                     // file line of row 0 (rows are consecutive lines)
 };
 
 // Throws FormatError "NAME:LINE: column 'c': ..." on anything that is not exactly the format.
@@ -60,6 +64,11 @@ CsvTable ParseCsvTable(std::string_view text,
 std::optional<double> MetadataNumber(const CsvTable& table,
                                      std::string_view key,
                                      const std::string& name);
+// As MetadataNumber, and within [lower, upper] (lower excluded when `lower_open`); FormatError
+// naming the line, the key, the range and `why` otherwise.
+std::optional<double> MetadataInRange(const CsvTable& table, std::string_view key,
+                                      const std::string& name, double lower, double upper,
+                                      bool lower_open, std::string_view why);
 std::optional<std::string> MetadataString(const CsvTable& table,
                                           std::string_view key,
                                           const std::string& name);

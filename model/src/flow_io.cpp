@@ -2,6 +2,7 @@
 
 #include "csv_table.hpp"
 #include "pneumo/model/atomic_file.hpp"
+#include "pneumo/model/limits.hpp"
 
 namespace pneumo::model {
 namespace {
@@ -15,9 +16,12 @@ constexpr std::string_view kSchema = "pneumo.flow/1";
 enum Column : std::size_t { kU, kP, kQm, kColumnCount };
 
 constexpr CsvColumnSpec kColumns[kColumnCount] = {
-    {"u", detail::kVoltageUnits},
-    {"p", detail::kPressureUnits, Presence::kRequired, ColumnCheck::kPositivePressure},
-    {"qm", detail::kMassFlowUnits},
+    {"u", detail::kVoltageUnits, Presence::kRequired, ColumnCheck::kNone, limits::kMaxVoltageV,
+     "valve inputs up to 1 kV"},
+    {"p", detail::kPressureUnits, Presence::kRequired, ColumnCheck::kPositivePressure,
+     limits::kMaxPressurePa, limits::kPressureWhy},
+    {"qm", detail::kMassFlowUnits, Presence::kRequired, ColumnCheck::kNone, limits::kMaxFlowKgPerS,
+     "1 kg/s, 120 times the paper rig's valve"},
 };
 
 }  // namespace
@@ -25,9 +29,14 @@ constexpr CsvColumnSpec kColumns[kColumnCount] = {
 FlowMeasurements ParseFlow(const std::string& text, const std::string& name) {
   detail::CsvTable table = detail::ParseCsvTable(text, name, kSchema, kColumns);
   FlowMeasurements flow;
-  flow.supply_pressure_Pa = detail::MetadataNumber(table, "supply_pressure_Pa", name);
-  flow.exhaust_pressure_Pa = detail::MetadataNumber(table, "exhaust_pressure_Pa", name);
-  flow.temperature_K = detail::MetadataNumber(table, "temperature_K", name);
+  constexpr bool kOpen = true;
+  flow.supply_pressure_Pa = detail::MetadataInRange(table, "supply_pressure_Pa", name, 0.0,
+                                                    limits::kMaxPressurePa, kOpen, limits::kPressureWhy);
+  flow.exhaust_pressure_Pa = detail::MetadataInRange(table, "exhaust_pressure_Pa", name, 0.0,
+                                                     limits::kMaxPressurePa, kOpen, limits::kPressureWhy);
+  flow.temperature_K = detail::MetadataInRange(table, "temperature_K", name, 0.0,
+                                               limits::kMaxTemperatureK, kOpen,
+                                               "a working machine's air");
   flow.metadata = detail::MetadataPairs(table);
   flow.u_V = std::move(table.columns[kU]);
   flow.p_Pa = std::move(table.columns[kP]);

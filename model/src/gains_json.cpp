@@ -16,6 +16,12 @@ Gains GainsFromJson(const nlohmann::json& j, const std::string& name) {
   g.controller.alpha_m = controller.Positive("alpha_m");
   g.controller.alpha_M = controller.Positive("alpha_M");
   g.controller.lambda_per_s = controller.Positive("lambda_per_s");
+  // alpha / B0 is a voltage: with B0 of the order of 10 m/s^3 per V (physics.md 8) an alpha of
+  // 1e9 m/s^3 asks 1e8 V. lambda above 1e5 /s puts the sliding surface's time constant below
+  // the shortest sample time, 0.1 ms.
+  (void)controller.Within("alpha_m", 0.0, 1e9, "at most 1e9 m/s^3");
+  (void)controller.Within("alpha_M", 0.0, 1e9, "at most 1e9 m/s^3");
+  (void)controller.Within("lambda_per_s", 0.0, 1e5, "at most 1e5 /s");
   // What a pneumatic servo loop can mean: 0.1 ms to 1 s per sample (1e-9 s would make a
   // simulation run forever, 1e300 s one sample), inputs up to 1 kV.
   g.controller.sample_time_s = controller.InRange("sample_time_s", 1e-4, 1.0);

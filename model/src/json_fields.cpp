@@ -15,14 +15,16 @@ std::string Found(const nlohmann::json& j) {
   return std::string(j.type_name()) + " " + text;
 }
 
-std::string Text(double value) {
+std::string Text(double value) { return NumberText(value); }
+
+}  // namespace
+
+std::string NumberText(double value) {
   char buffer[32];
   const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
   PNEUMO_CHECK(ec == std::errc());
   return std::string(buffer, end);
 }
-
-}  // namespace
 
 void ThrowJsonError(const std::string& file, const std::string& pointer, const std::string& what) {
   throw FormatError(file + ": " + (pointer.empty() ? std::string() : pointer + ": ") + what);
@@ -98,6 +100,26 @@ double JsonObject::InRange(std::string_view key,
              Text(value));
   }
   return value;
+}
+
+double JsonObject::Within(std::string_view key, double lower, double upper,
+                          std::string_view why) const {
+  const double value = Number(key);
+  if (!(value >= lower && value <= upper)) {
+    Fail(key, "must be in [" + Text(lower) + ", " + Text(upper) + "], found " + Text(value) + " (" +
+                  std::string(why) + ")");
+  }
+  return value;
+}
+
+std::vector<double> JsonObject::Numbers(std::string_view key, std::size_t max_size,
+                                        std::string_view why) const {
+  const nlohmann::json& a = Array(key);
+  if (a.size() > max_size) {
+    Fail(key, "at most " + std::to_string(max_size) + " numbers, found " + std::to_string(a.size()) +
+                  " (" + std::string(why) + ")");
+  }
+  return Numbers(key);
 }
 
 std::vector<double> JsonObject::Numbers(std::string_view key) const {

@@ -24,6 +24,10 @@ class JsonObject {
   double NonNegative(std::string_view key) const;
   // lower <= value <= upper, or lower <= value < upper when `upper_open`.
   double InRange(std::string_view key, double lower, double upper, bool upper_open = false) const;
+  // lower <= value <= upper, the message ending with `why` (the rule the range comes from).
+  double Within(std::string_view key, double lower, double upper, std::string_view why) const;
+  // At most `max_size` numbers; `what` names the list in the message.
+  std::vector<double> Numbers(std::string_view key, std::size_t max_size, std::string_view why) const;
   // Non-empty array of finite numbers (polynomial coefficients).
   std::vector<double> Numbers(std::string_view key) const;
   // Member `key` verbatim; null when absent.
@@ -45,6 +49,9 @@ class JsonObject {
   const std::string* file_;
   std::string pointer_;
 };
+
+// Shortest text that reads back to the same double (for messages).
+std::string NumberText(double value);
 
 // "FILE: /pointer: what" (the pointer left out when it is the root).
 [[noreturn]] void ThrowJsonError(const std::string& file,

@@ -45,6 +45,21 @@ nlohmann::json ReadJsonFile(const std::string& path) {
   };
   try {
     return nlohmann::json::parse(text, check);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // 406: a number too large for a double ("number overflow parsing '1e400'"). The library
+    // gives no position; the token is in its message, so find it in the text for the line.
+    const std::string what = e.what();
+    const auto open = what.find('\'');
+    const auto close = open == std::string::npos ? open : what.find('\'', open + 1);
+    const std::string token =
+        close == std::string::npos ? std::string() : what.substr(open + 1, close - open - 1);
+    const auto at = token.empty() ? std::string::npos : text.find(token);
+    const auto line = at == std::string::npos
+                          ? 0
+                          : 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+    throw FormatError(Location(path, static_cast<int>(line), "") + ": the number " +
+                      (token.empty() ? std::string("in this file") : token) +
+                      " is out of the range of a double (magnitude above 1.8e308)");
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte counts from 1; locate it as a line for editors.
     const std::size_t end = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());

@@ -1,7 +1,11 @@
 #include "pneumo/model/log_io.hpp"
 
+#include <cmath>
+
 #include "csv_table.hpp"
 #include "pneumo/model/atomic_file.hpp"
+#include "pneumo/model/errors.hpp"
+#include "pneumo/model/limits.hpp"
 
 namespace pneumo::model {
 namespace {
@@ -14,15 +18,24 @@ constexpr std::string_view kSchema = "pneumo.log/1";
 
 enum Column : std::size_t { kT, kU, kPP, kPN, kY, kV, kA, kYRef, kColumnCount };
 
+using namespace limits;
+constexpr std::string_view kVoltageWhy = "valve inputs up to 1 kV";
+constexpr std::string_view kPositionWhy = "half the longest stroke, 10 m";
 constexpr CsvColumnSpec kColumns[kColumnCount] = {
     {"t", detail::kTimeUnits, Presence::kRequired, ColumnCheck::kStrictlyIncreasing},
-    {"u", detail::kVoltageUnits},
-    {"p_P", detail::kPressureUnits, Presence::kRequired, ColumnCheck::kPositivePressure},
-    {"p_N", detail::kPressureUnits, Presence::kRequired, ColumnCheck::kPositivePressure},
-    {"y", detail::kPositionUnits},
-    {"v", detail::kVelocityUnits, Presence::kOptional},
-    {"a", detail::kAccelerationUnits, Presence::kOptional},
-    {"y_ref", detail::kPositionUnits, Presence::kOptional},
+    {"u", detail::kVoltageUnits, Presence::kRequired, ColumnCheck::kNone, kMaxVoltageV, kVoltageWhy},
+    {"p_P", detail::kPressureUnits, Presence::kRequired, ColumnCheck::kPositivePressure,
+     kMaxPressurePa, kPressureWhy},
+    {"p_N", detail::kPressureUnits, Presence::kRequired, ColumnCheck::kPositivePressure,
+     kMaxPressurePa, kPressureWhy},
+    {"y", detail::kPositionUnits, Presence::kRequired, ColumnCheck::kNone, kMaxStrokeM / 2,
+     kPositionWhy},
+    {"v", detail::kVelocityUnits, Presence::kOptional, ColumnCheck::kNone, kMaxVelocityMS,
+     "100 m/s: a pneumatic carriage runs below 2 m/s"},
+    {"a", detail::kAccelerationUnits, Presence::kOptional, ColumnCheck::kNone, kMaxAccelerationMS2,
+     "1e5 m/s^2"},
+    {"y_ref", detail::kPositionUnits, Presence::kOptional, ColumnCheck::kNone, kMaxStrokeM / 2,
+     kPositionWhy},
 };
 
 }  // namespace
@@ -31,11 +44,18 @@ RigLog ParseLog(const std::string& text, const std::string& name) {
   detail::CsvTable table = detail::ParseCsvTable(text, name, kSchema, kColumns);
   RigLog log;
   log.rig = detail::MetadataString(table, "rig", name);
-  log.mass_kg = detail::MetadataNumber(table, "mass_kg", name);
-  log.supply_pressure_Pa = detail::MetadataNumber(table, "supply_pressure_Pa", name);
-  log.exhaust_pressure_Pa = detail::MetadataNumber(table, "exhaust_pressure_Pa", name);
-  log.temperature_K = detail::MetadataNumber(table, "temperature_K", name);
-  log.sample_time_s = detail::MetadataNumber(table, "sample_time_s", name);
+  constexpr bool kOpen = true;
+  log.mass_kg = detail::MetadataInRange(table, "mass_kg", name, 0.0, kMaxMassKg, kOpen,
+                                        "a mass on the carriage, up to 10 t");
+  log.supply_pressure_Pa = detail::MetadataInRange(table, "supply_pressure_Pa", name, 0.0,
+                                                   kMaxPressurePa, kOpen, kPressureWhy);
+  log.exhaust_pressure_Pa = detail::MetadataInRange(table, "exhaust_pressure_Pa", name, 0.0,
+                                                    kMaxPressurePa, kOpen, kPressureWhy);
+  log.temperature_K = detail::MetadataInRange(table, "temperature_K", name, 0.0, kMaxTemperatureK,
+                                              kOpen, "a working machine's air");
+  log.sample_time_s = detail::MetadataInRange(table, "sample_time_s", name, kMinLogSampleTimeS,
+                                              kMaxSampleTimeS, !kOpen, "10 us to 1 s");
+  log.first_data_line = table.first_data_line;
   log.metadata = detail::MetadataPairs(table);
   log.t_s = std::move(table.columns[kT]);
   log.u_V = std::move(table.columns[kU]);
@@ -45,7 +65,30 @@ RigLog ParseLog(const std::string& text, const std::string& name) {
   log.v_m_s = std::move(table.columns[kV]);
   log.a_m_s2 = std::move(table.columns[kA]);
   log.y_ref_m = std::move(table.columns[kYRef]);
+  const double duration_s = log.t_s.back() - log.t_s.front();
+  if (!(duration_s <= kMaxTimeS)) {
+    throw FormatError(Location(name, log.first_data_line + static_cast<int>(log.size()) - 1, "t") +
+                      ": the log lasts " + detail::FormatDouble(duration_s) +
+                      " s, more than a day (86400 s): a wrong time unit?");
+  }
   return log;
+}
+
+void CheckPositionsWithinStroke(const RigLog& log, const std::string& name, double stroke_m,
+                                const std::string& stroke_source) {
+  const double half = 0.5 * stroke_m, slack = 0.01 * stroke_m;
+  const auto check = [&](const std::vector<double>& column, const char* column_name) {
+    for (std::size_t i = 0; i < column.size(); ++i) {
+      if (std::abs(column[i]) <= half + slack) continue;
+      const int line = log.first_data_line > 0 ? log.first_data_line + static_cast<int>(i) : 0;
+      throw FormatError(Location(name, line, column_name) + ": " + detail::FormatDouble(column[i]) +
+                        " m is outside the stroke of " + stroke_source + ", [" +
+                        detail::FormatDouble(-half) + ", " + detail::FormatDouble(half) +
+                        "] m (formats.md: y from the middle of the stroke)");
+    }
+  };
+  check(log.y_m, "y");
+  check(log.y_ref_m, "y_ref");
 }
 
 RigLog ReadLog(const std::string& path) { return ParseLog(ReadWholeFile(path), path); }

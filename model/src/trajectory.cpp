@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
+
+#include "pneumo/model/errors.hpp"
 
 namespace pneumo::model {
 
@@ -66,6 +69,27 @@ bool SameSegments(const Trajectory& a, const Trajectory& b, double tolerance) {
     if (s.kind == Segment::Kind::kMove && !close(s.to_m, t.to_m)) return false;
   }
   return true;
+}
+
+void CheckWithinStroke(const Trajectory& t, const std::string& name, double lower_m,
+                       double upper_m, const std::string& stroke_source) {
+  const auto check = [&](double y, const std::string& pointer) {
+    if (y >= lower_m && y <= upper_m) return;
+    char value[32], range[80];
+    std::snprintf(value, sizeof value, "%.6g m", y);
+    std::snprintf(range, sizeof range, "[%.6g, %.6g] m", lower_m, upper_m);
+    throw FormatError(name + ": " + pointer + ": " + value + " is outside " + stroke_source +
+                      ", " + range);
+  };
+  check(t.initial_position_m(), "/initial_position_m");
+  for (std::size_t i = 0; i < t.segments().size(); ++i)
+    if (t.segments()[i].kind == Segment::Kind::kMove)
+      check(t.segments()[i].to_m, "/segments/" + std::to_string(i) + "/move_to_m");
+}
+
+void CheckWithinStroke(const Trajectory& t, const std::string& name, double stroke_m,
+                       const std::string& stroke_source) {
+  CheckWithinStroke(t, name, -0.5 * stroke_m, 0.5 * stroke_m, stroke_source);
 }
 
 Trajectory PaperTrajectory(double stroke_m, double peak_velocity_m_s, double hold_s) {

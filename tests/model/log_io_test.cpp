@@ -2,6 +2,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <unistd.h>
 
 #include <bit>
@@ -341,7 +343,8 @@ RigLog RandomLog(std::size_t rows, std::uint64_t seed) {
   // Values that stress the shortest round-trip: negative zero, a subnormal, extremes.
   log.u_V[0] = -0.0;
   log.v_m_s[0] = std::numeric_limits<double>::denorm_min();
-  log.a_m_s2[0] = std::numeric_limits<double>::max();
+  // The largest acceleration the reader accepts (model/limits.hpp; DBL_MAX is refused).
+  log.a_m_s2[0] = std::nextafter(1.0e5, 0.0);
   log.y_m[0] = -std::numeric_limits<double>::min();
   log.p_P_Pa[0] = 0.1 + 0.2;
   return log;

@@ -25,14 +25,27 @@ struct RigLog {
   // reader ignores columns it does not know).
   std::vector<std::pair<std::string, std::vector<double>>> extra_columns;
 
+  // The file line of row 0 (rows are consecutive lines), for messages about row i: line
+  // first_data_line + i. 0 when the log was not read from a file.
+  int first_data_line{};
+
   std::size_t size() const { return t_s.size(); }
 };
 
 // Throws FormatError naming file, line and column: missing schema line or column, unknown unit,
-// non-number, NaN/Inf, time not strictly increasing, pressure <= 0, empty data.
+// non-number, NaN/Inf (also after the unit's scaling), time not strictly increasing, pressure
+// <= 0, empty data, and values beyond what a pneumatic axis can mean (model/limits.hpp:
+// pressures above 100 bar, |u| above 1 kV, |y| above 5 m, a log longer than a day, metadata
+// out of range such as a mass prior <= 0).
 RigLog ReadLog(const std::string& path);
 // Parses text already in memory; `name` is used in error messages.
 RigLog ParseLog(const std::string& text, const std::string& name);
+
+// Throws FormatError "NAME:LINE: column 'y': 5 m is outside the stroke of SOURCE, [-0.25, 0.25]
+// m" unless every y and y_ref lies within [-stroke/2, +stroke/2] (formats.md), widened by 1 % of
+// the stroke for a position sensor's noise at an end stop.
+void CheckPositionsWithinStroke(const RigLog& log, const std::string& name, double stroke_m,
+                                const std::string& stroke_source);
 
 // Writes t[s],u[V],p_P[Pa],p_N[Pa],y[m] plus the optional columns that are not empty, with enough
 // digits to round-trip. Known metadata fields are written from the parsed values.

@@ -52,6 +52,16 @@ class Trajectory {
 // metres). How a file spelled them does not matter; a hold's unused target is ignored.
 bool SameSegments(const Trajectory& a, const Trajectory& b, double tolerance = 1e-6);
 
+// Throws FormatError "NAME: /segments/3/move_to_m: 0.4 m is outside STROKE_SOURCE, [lo, hi] m"
+// unless the start and every target of `t` lie in [lower_m, upper_m] (a quintic move does not
+// overshoot its ends, so the whole reference then does). `name` is the trajectory's file (or
+// "gains.json: /validation/trajectory").
+void CheckWithinStroke(const Trajectory& t, const std::string& name, double lower_m,
+                       double upper_m, const std::string& stroke_source);
+// The same for a model's stroke: y in [-stroke/2, +stroke/2] (formats.md).
+void CheckWithinStroke(const Trajectory& t, const std::string& name, double stroke_m,
+                       const std::string& stroke_source);
+
 // The paper's section II-E: 50 % of the stroke about the centre at a peak of 0.6 m/s,
 // -stroke/4 -> +stroke/4 and back, with holds of `hold_s` before, between and after.
 Trajectory PaperTrajectory(double stroke_m = 0.5, double peak_velocity_m_s = 0.6,
