@@ -1,6 +1,7 @@
 // Checks on option values that CLI11's own validators let through: NaN and infinities pass its
 // range checks (every comparison with NaN is false), and "-5" wraps around into an unsigned
-// option. Each runs on the text before conversion.
+// option. Each runs on the text before conversion. Shared by pneumo, pneumo-rig and pneumo-run;
+// CLI11 puts the flag's name before the message ("--mass: must be > 0, found -1").
 #pragma once
 
 #include <cmath>
@@ -33,6 +34,21 @@ inline CLI::Validator Positive() {
         return {};
       },
       "POSITIVE");
+}
+
+// Finite and in [lower, upper] (CLI::Range lets NaN through).
+inline CLI::Validator FiniteRange(double lower, double upper) {
+  return CLI::Validator(
+      [lower, upper](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || !std::isfinite(x)) return "must be a finite number, found '" + text + "'";
+        if (!(x >= lower && x <= upper))
+          return "must be in [" + CLI::detail::to_string(lower) + ", " + CLI::detail::to_string(upper) +
+                 "], found " + text;
+        return {};
+      },
+      "IN [" + CLI::detail::to_string(lower) + ", " + CLI::detail::to_string(upper) + "]");
 }
 
 inline CLI::Validator NotNegative() {

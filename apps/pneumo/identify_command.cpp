@@ -11,9 +11,11 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
+#include "input_checks.hpp"
 #include "stage_commands.hpp"
 #include "pneumo/identify/identify.hpp"
 #include "pneumo/identify/report.hpp"
+#include "pneumo/model/atomic_file.hpp"
 #include "pneumo/model/flow_io.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/log_io.hpp"
@@ -22,10 +24,16 @@ namespace pneumo::apps {
 namespace {
 
 
-std::vector<identify::NamedLog> ReadLogs(const std::vector<std::string>& paths) {
+// The logs, each checked against the initial model's stroke (formats.md: y in
+// [-stroke/2, +stroke/2]) and supply pressure before any fitting.
+std::vector<identify::NamedLog> ReadLogs(const std::vector<std::string>& paths,
+                                         const model::Model& initial, const std::string& initial_path) {
   std::vector<identify::NamedLog> out;
-  for (const auto& path : paths)
+  for (const auto& path : paths) {
     out.push_back({path, model::ReadLog(path), identify::Sha256OfFile(path)});
+    model::CheckPositionsWithinStroke(out.back().log, path, initial.geometry.stroke_m, initial_path);
+    model::CheckPressuresWithinSupply(out.back().log, path, initial.supply_pressure_Pa, initial_path);
+  }
   return out;
 }
 
@@ -41,10 +49,18 @@ void PrintFit(const char* title, const std::vector<identify::LogFit>& fits) {
 
 }  // namespace
 
+void CheckIdentifyOutputs(const IdentifyArgs& args) {
+  CheckOutput("--output", args.output);
+  if (!args.box_out.empty()) CheckOutput("--box-out", args.box_out);
+  if (!args.plot_dir.empty()) CheckOutputDirectory("--plot", args.plot_dir);
+}
+
 int RunIdentify(const IdentifyArgs& args) {
+  // Every input and every output before the fit: a failing command leaves its outputs as they were.
   const model::Model initial = model::ReadModel(args.initial_path);
-  const auto logs = ReadLogs(args.logs);
-  const auto validation = ReadLogs(args.validate_on);
+  const auto logs = ReadLogs(args.logs, initial, args.initial_path);
+  const auto validation = ReadLogs(args.validate_on, initial, args.initial_path);
+  CheckIdentifyOutputs(args);
   std::vector<identify::NamedFlow> flows;
   for (const auto& path : args.flows) {
     identify::NamedFlow f{path, model::ReadFlow(path), identify::FlowChamber::kBoth,
@@ -67,13 +83,16 @@ int RunIdentify(const IdentifyArgs& args) {
   const bool fitted = result.status == identify::IdentifyStatus::kConverged ||
                       result.status == identify::IdentifyStatus::kNotConverged ||
                       result.status == identify::IdentifyStatus::kRankDeficient;
-  if (result.ok()) {
-    model::WriteModel(args.output, result.model);
-    if (!args.box_out.empty()) model::WriteBox(args.box_out, result.box);
-  }
+  // The plots first (several files, and gnuplot may fail), then the model and the box together.
   std::vector<std::string> plots;
   if (fitted && !args.plot_dir.empty())
     plots = identify::WritePlots(result, logs, flows, options, args.plot_dir);
+  if (result.ok()) {
+    model::StagedWrites outputs;
+    outputs.Add(args.output, model::ToJson(result.model).dump(2) + "\n");
+    if (!args.box_out.empty()) outputs.Add(args.box_out, model::ToJson(result.box).dump(2) + "\n");
+    outputs.Commit();
+  }
 
   if (args.json) {
     nlohmann::json j = identify::ResultToJson(result);
@@ -149,8 +168,9 @@ Command AddIdentifyCommand(CLI::App* app) {
   cmd->add_option("--flow-degree", args->flow_degree,
                   "degree of the flow polynomials (default 0: chosen by cross-validation)")
       ->check(CLI::Range(0, 5));
-  cmd->add_option("--segment-length", args->segment_length_s, "multiple-shooting segment [s]")->check(Finite())
-      ->check(CLI::PositiveNumber);
+  // A segment spans a few samples at least and a log at most (its count is duration / length).
+  cmd->add_option("--segment-length", args->segment_length_s, "multiple-shooting segment [s], 0.01 to 100")
+      ->check(FiniteRange(0.01, 100.0));
   cmd->add_option("--threads", args->threads, "solver threads")->check(CLI::Range(1, 64));
   cmd->add_option("-o,--output", args->output, "the identified pneumo.model/1")->required();
   return {cmd, [args] { return RunIdentify(*args); }};

@@ -6,8 +6,13 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "pneumo/identify/identify.hpp"
+#include "pneumo/model/atomic_file.hpp"
 
 int main(int argc, char** argv) {
+  pneumo::identify::InitSolverLogging(argv[0]);
+  // A Ctrl-C or a kill while an output is being written leaves no temporary file behind.
+  pneumo::model::RemoveTemporaryFilesOnSignals();
   CLI::App app{"pneumo " PNEUMO_VERSION
                ": second-order sliding-mode control of an electropneumatic axis\n"
                "(Laghrouche, Smaoui, Brun, Plestan). Run 'pneumo COMMAND --help' for each command."};

@@ -8,6 +8,9 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
+#include "input_checks.hpp"
+#include "pneumo/model/flow_io.hpp"
+#include "pneumo/model/log_io.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "stage_commands.hpp"
 #include "verdicts.hpp"
@@ -30,16 +33,33 @@ void Step(const char* title) { std::printf("\n== %s\n", title); std::fflush(stdo
 
 int RunPipeline(const PipelineArgs& a) {
   namespace fs = std::filesystem;
-  // Every input the later steps read is checked before identification runs (nothing half done).
+  // Every input every step reads, and the output directory, are checked before identification
+  // runs: a pipeline that fails on them leaves no half output folder.
+  const model::Model initial = model::ReadModel(a.initial_path);
+  for (const auto* paths : {&a.logs, &a.validate_on})
+    for (const std::string& path : *paths)
+      for (const model::RigLog& log : {model::ReadLog(path)}) {
+        model::CheckPositionsWithinStroke(log, path, initial.geometry.stroke_m, a.initial_path);
+        model::CheckPressuresWithinSupply(log, path, initial.supply_pressure_Pa, a.initial_path);
+      }
+  for (const std::string& path : a.flows) (void)model::ReadFlow(path);
   if (!a.mass_range.empty()) (void)tune::ParseMassRange(a.mass_range);
   if (!a.box_path.empty()) (void)model::ReadBox(a.box_path);
-  if (!a.trajectory_path.empty()) (void)model::ReadTrajectory(a.trajectory_path);
+  if (!a.trajectory_path.empty())
+    CheckTrajectoryFits(model::ReadTrajectory(a.trajectory_path), a.trajectory_path, initial, a.initial_path);
   if (!a.spec_path.empty()) (void)validate::ReadSpec(a.spec_path);
-  fs::create_directories(a.output_dir);
+  CheckOutputDirectory("--output", a.output_dir);
   const std::string dir = a.output_dir;
   const std::string model_path = dir + "/model.json", box_path = dir + "/box.json",
                     certified_path = dir + "/certified_gains.json", gains_path = dir + "/gains.json",
                     envelope_path = dir + "/envelope_box.json";
+  if (fs::is_directory(dir)) {
+    for (const std::string& path : {model_path, box_path, certified_path, gains_path, envelope_path,
+                                    dir + "/junit.xml"})
+      CheckOutput("--output", path);
+    if (fs::exists(dir + "/report")) CheckOutputDirectory("--output", dir + "/report");
+  }
+  fs::create_directories(a.output_dir);
 
   Step("identify");
   IdentifyArgs id;

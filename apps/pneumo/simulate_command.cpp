@@ -9,6 +9,7 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
+#include "input_checks.hpp"
 #include "metrics_output.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/law.hpp"
@@ -48,6 +49,15 @@ int RunSimulate(const SimulateArgs& args) {
                  "what its validation shows does not cover this run\n",
                  args.trajectory_path.c_str(), args.gains_path.c_str());
   const double Ts = gains.controller.sample_time_s;
+  const std::string trajectory_name = !args.trajectory_path.empty() ? args.trajectory_path
+                                      : validated_trajectory ? args.gains_path + ": /validation/trajectory"
+                                                             : std::string("the paper's trajectory");
+  std::optional<rig::RigParams> rig_params;
+  if (args.plant != "model")
+    rig_params = args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
+  CheckTrajectoryFits(trajectory, trajectory_name, gains.model, args.gains_path + "'s model",
+                      rig_params ? &*rig_params : nullptr);
+  if (!args.log_path.empty()) CheckOutput("--log", args.log_path);  // before the run
 
   std::unique_ptr<model::Plant> plant;
   model::Model plant_model = gains.model;
@@ -61,8 +71,7 @@ int RunSimulate(const SimulateArgs& args) {
     options.breakaway_ratio = model::BreakawayRatio(gains.model);
     plant = std::make_unique<model::ModelPlant>(plant_model, options);
   } else {
-    rig::RigParams params =
-        args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
+    rig::RigParams params = *rig_params;
     if (args.mass_kg) params.mass_kg = *args.mass_kg;
     params.sample_time_s = Ts;
     plant_model.mechanics.mass_kg = params.mass_kg;
@@ -110,7 +119,7 @@ Command AddSimulateCommand(CLI::App* app) {
   cmd->add_option("--plant", args->plant, "model: the gains' nominal model; rig: the virtual rig")
       ->check(CLI::IsMember({"model", "rig"}));
   cmd->add_option("--mass", args->mass_kg, "moving mass of the plant [kg] (default: the model's / rig's)")->check(Positive())
-      ->check(CLI::PositiveNumber);
+      ->check(FiniteRange(0.0, 1e4));
   cmd->add_flag("--ideal-sensors", args->ideal_sensors, "exact state, no noise or quantization");
   cmd->add_option("--seed", args->seed, "seed of the sensor noise")->check(NotNegative());
   cmd->add_flag("--json", args->json, "print the metrics as one JSON object");

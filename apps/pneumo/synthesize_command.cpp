@@ -8,6 +8,7 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
+#include "input_checks.hpp"
 #include "stage_commands.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/synthesize/synthesize.hpp"
@@ -34,6 +35,9 @@ int RunSynthesize(const SynthesizeArgs& a) {
   const model::Trajectory trajectory = a.trajectory_path.empty()
                                            ? model::PaperTrajectory(nominal.geometry.stroke_m)
                                            : model::ReadTrajectory(a.trajectory_path);
+  if (!a.trajectory_path.empty())
+    CheckTrajectoryFits(trajectory, a.trajectory_path, nominal, a.model_path);
+  CheckOutput("--output", a.output_path);  // before the branch and bound, not after
   synthesize::SynthesizeOptions o;
   o.domain_kind = a.domain == "tube" ? synthesize::DomainKind::kTube : synthesize::DomainKind::kPaper;
   o.tube.pressure_margin_Pa = a.pressure_margin_Pa;
@@ -102,14 +106,17 @@ Command AddSynthesizeCommand(CLI::App* app) {
   cmd->add_option("--objective", args->objective,
                   "accuracy: (C + K_M alpha_M) tau^2 / lambda; effort: alpha_M")
       ->check(CLI::IsMember({"accuracy", "effort"}));
-  cmd->add_option("--u-max", args->u_max_V, "valve input limit [V]")->check(Positive());
-  cmd->add_option("--sample-time", args->sample_time_s, "controller sample time [s]")->check(Positive());
+  // The ranges of a gains file's controller block (gains_json.cpp).
+  cmd->add_option("--u-max", args->u_max_V, "valve input limit [V]")->check(Positive())
+      ->check(FiniteRange(1e-3, 1000.0));
+  cmd->add_option("--sample-time", args->sample_time_s, "controller sample time [s]")->check(Positive())
+      ->check(FiniteRange(1e-4, 1.0));
   cmd->add_option("--margin", args->margin, "relative margin on both inequalities of eq. 18")->check(Finite())
-      ->check(CLI::NonNegativeNumber);
+      ->check(FiniteRange(0.0, 1e3));
   cmd->add_option("--gap", args->gap, "relative gap between certified and reached bounds")->check(Finite())
       ->check(CLI::Range(1e-6, 0.5));
   cmd->add_option("--pressure-margin", args->pressure_margin_Pa, "tube: pressure margin [Pa]")->check(Finite())
-      ->check(CLI::NonNegativeNumber);
+      ->check(FiniteRange(0.0, 1e7));
   cmd->add_option("--threads", args->threads, "threads of the branch and bound")->check(CLI::Range(1, 64));
   cmd->add_flag("--json", args->json, "print the result as one JSON object");
   cmd->add_option("-o,--output", args->output_path, "pneumo.gains/1 file to write")->required();

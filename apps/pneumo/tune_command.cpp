@@ -13,6 +13,7 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
+#include "input_checks.hpp"
 #include "stage_commands.hpp"
 #include "verdicts.hpp"
 #include "pneumo/model/atomic_file.hpp"
@@ -78,6 +79,8 @@ int RunTune(const TuneArgs& a) {
   std::optional<model::ControllerSettings> start;
   if (!a.start_path.empty()) start = model::ReadGains(a.start_path).controller;
   const rig::RigParams rig = a.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(a.rig_path);
+  if (!a.trajectory_path.empty())
+    CheckTrajectoryFits(trajectory, a.trajectory_path, nominal, a.model_path, a.plant == "rig" ? &rig : nullptr);
   model::CheckWritable(a.output_path);  // before minutes of work, not after
   std::optional<tune::MassRange> envelope;
   if (!a.mass_range.empty()) {

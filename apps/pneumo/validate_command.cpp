@@ -10,6 +10,7 @@
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
+#include "input_checks.hpp"
 #include "stage_commands.hpp"
 #include "pneumo/model/errors.hpp"
 #include "pneumo/model/json_io.hpp"
@@ -111,6 +112,15 @@ validate::Scenario MakeScenario(const ValidateArgs& args, const model::Gains& ga
   s.box = ChooseBox(args, gains, box_source);
   s.plant = args.plant == "rig" ? validate::PlantKind::kRig : validate::PlantKind::kModel;
   s.rig = args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
+  const std::string trajectory_name =
+      !args.trajectory_path.empty() ? args.trajectory_path
+      : gains.validation.is_object() && gains.validation.contains("trajectory")
+          ? args.gains_path + ": /validation/trajectory"
+      : CertificateTrajectory(gains) ? args.gains_path + ": /certificate/details/trajectory"
+                                     : std::string("the paper's trajectory");
+  CheckTrajectoryFits(s.trajectory, trajectory_name,
+                      gains.model, args.gains_path + "'s model",
+                      s.plant == validate::PlantKind::kRig ? &s.rig : nullptr);
   return s;
 }
 
@@ -163,6 +173,9 @@ int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec
   }
   std::string box_source;
   validate::Scenario scenario = MakeScenario(args, gains, &box_source);
+  const std::string replay_dir =
+      args.report_dir.empty() ? "replay_" + std::to_string(*args.replay) : args.report_dir;
+  CheckOutputDirectory(args.report_dir.empty() ? "the replay's directory" : "--report", replay_dir);
   if (v.is_object() && v.contains("box") && args.box_path.empty()) {
     scenario.box = model::BoxFromJson(v.at("box"), args.gains_path, "/validation/box");
     box_source = "the validation block's box";
@@ -185,9 +198,8 @@ int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec
   for (const validate::MetricInfo& info : validate::MetricTable())
     std::printf("  %-28s %10.4g %s\n", std::string(info.name).c_str(), info.value(run.result) * info.display_scale,
                 std::string(info.display_unit).c_str());
-  const std::string dir = args.report_dir.empty() ? "replay_" + std::to_string(*args.replay) : args.report_dir;
   validate::ReportOptions ro{args.gains_path, box_source, args.command_line, "", "gnuplot"};
-  const validate::ReportOutcome out = validate::WriteReplay(dir, scenario, spec, run, trace, ro);
+  const validate::ReportOutcome out = validate::WriteReplay(replay_dir, scenario, spec, run, trace, ro);
   std::printf("wrote %s (%s)\n", out.markdown_path.c_str(),
               out.plots_ok ? "time series and 2 plots" : ("no plots: " + out.plot_message).c_str());
   const auto broken = validate::BrokenRules(spec, run.result);
@@ -206,6 +218,10 @@ int RunValidate(const ValidateArgs& args) {
 
   std::string box_source;
   const validate::Scenario scenario = MakeScenario(args, gains, &box_source);
+  // Every output before the runs: a failing command leaves them all as they were.
+  if (!args.no_write) CheckOutput("the gains file", args.gains_path);
+  if (!args.junit_path.empty()) CheckOutput("--junit", args.junit_path);
+  if (!args.report_dir.empty()) CheckOutputDirectory("--report", args.report_dir);
   validate::ValidationOptions options;
   options.sampling = {args.runs, args.seed, validate::ParseSamplingMethod(args.sampling), true};
   options.threads = args.threads > 0 ? args.threads
@@ -232,14 +248,8 @@ int RunValidate(const ValidateArgs& args) {
               r.scenario.trajectory.segments().size(), r.scenario.trajectory.duration_s());
   PrintSummary(r, spec);
 
-  if (!args.no_write) {
-    validate::WriteValidationIntoGains(args.gains_path, validate::ValidationBlock(r, spec, box_source));
-    std::printf("wrote the validation block into %s\n", args.gains_path.c_str());
-  }
-  if (!args.junit_path.empty()) {
-    validate::WriteJUnit(args.junit_path, r, spec, args.gains_path);
-    std::printf("wrote %s\n", args.junit_path.c_str());
-  }
+  // The report and the JUnit file first, the gains file last: when one of them fails, the
+  // gains file keeps its earlier validation block.
   if (!args.report_dir.empty()) {
     char hint[160];
     std::snprintf(hint, sizeof hint, "--plant %s --runs %zu --seed %llu --sampling %s", args.plant.c_str(),
@@ -250,6 +260,14 @@ int RunValidate(const ValidateArgs& args) {
       std::printf("wrote %s with %zu plots\n", out.markdown_path.c_str(), out.pngs.size());
     else
       std::printf("wrote %s WITHOUT plots: %s\n", out.markdown_path.c_str(), out.plot_message.c_str());
+  }
+  if (!args.junit_path.empty()) {
+    validate::WriteJUnit(args.junit_path, r, spec, args.gains_path);
+    std::printf("wrote %s\n", args.junit_path.c_str());
+  }
+  if (!args.no_write) {
+    validate::WriteValidationIntoGains(args.gains_path, validate::ValidationBlock(r, spec, box_source));
+    std::printf("wrote the validation block into %s\n", args.gains_path.c_str());
   }
   return r.verdict.pass ? 0 : 1;
 }
@@ -275,13 +293,14 @@ Command AddValidateCommand(CLI::App* app) {
       ->check(NotNegative())->check(CLI::Range(std::size_t{0}, std::size_t{10000000}));
   auto* seed = cmd->add_option("--seed", args->seed, "master seed: sample i uses a generator seeded from (seed, i)")->check(NotNegative());
   cmd->add_option("--threads", args->threads, "worker threads (default: all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 256));
   auto* sampling = cmd->add_option("--sampling", args->sampling, "random samples: lhs (Latin hypercube) or uniform")
       ->check(CLI::IsMember({"lhs", "uniform"}));
   cmd->add_option("--report", args->report_dir, "directory for report.md and the PNG plots (or the replay's files)");
   cmd->add_option("--junit", args->junit_path, "write JUnit XML: one test case per rule");
   cmd->add_option("--replay", args->replay, "rerun sample K alone; writes its time series and plots")->check(NotNegative());
-  cmd->add_option("--falsify", args->falsify, "worst-case search over the box with this many simulations")->check(NotNegative());
+  cmd->add_option("--falsify", args->falsify, "worst-case search over the box with this many simulations")->check(NotNegative())
+      ->check(CLI::Range(std::size_t{0}, std::size_t{100000000}));
   cmd->add_option("--trajectory", args->trajectory_path, "pneumo.trajectory/1 file (default: the certificate's, else the paper's)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--rig", args->rig_path, "pneumo.rig/1 parameters for --plant rig")->check(CLI::ExistingFile);

@@ -6,6 +6,8 @@
 #include <memory>
 #include <string>
 
+#include "cli_checks.hpp"
+#include "pneumo/model/atomic_file.hpp"
 #include "pneumo/model/flow_io.hpp"
 #include "pneumo/rig/experiments.hpp"
 #include "pneumo/rig/rig_params.hpp"
@@ -23,6 +25,7 @@ struct FlowArgs {
 void RunFlow(const FlowArgs& args) {
   const rig::RigParams params =
       args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
+  model::CheckWritable(args.output_path);
   rig::FlowBenchOptions options;
   options.seed = args.seed;
   const rig::Chamber chamber = args.valve == "P" ? rig::Chamber::kP : rig::Chamber::kN;
@@ -61,7 +64,9 @@ void AddFlowCommand(CLI::App* app) {
       ->capture_default_str();
   sub->add_option("--rig", args->rig_path, "Rig parameters, pneumo.rig/1 JSON (default: built-in)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--seed", args->seed, "Seed of the measurement noise")->capture_default_str();
+  sub->add_option("--seed", args->seed, "Seed of the measurement noise")
+      ->check(apps::NotNegative())
+      ->capture_default_str();
   sub->add_option("-o,--output", args->output_path, "Output file (pneumo.flow/1 CSV)")->required();
   sub->footer("Example:\n  pneumo-rig flow --valve N --seed 1 -o data/flow_bench_N.csv");
   sub->callback([args] { RunFlow(*args); });

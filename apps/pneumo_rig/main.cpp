@@ -6,6 +6,8 @@
 #include <iostream>
 #include <string>
 
+#include "pneumo/model/atomic_file.hpp"
+
 namespace pneumo::rig_cli {
 // Each adds its subcommand to `app`, with a callback that runs it (and throws on a user error).
 // Defined in record_command.cpp, flow_command.cpp, nominal_model_command.cpp,
@@ -18,6 +20,9 @@ void AddServeCommand(CLI::App* app);  // serve_command.cpp (runtime issue)
 }  // namespace pneumo::rig_cli
 
 int main(int argc, char** argv) {
+  // A Ctrl-C or a kill while an output is being written leaves no temporary file behind
+  // (serve installs its own handlers: it stops its session cleanly and writes nothing).
+  pneumo::model::RemoveTemporaryFilesOnSignals();
   CLI::App app{"pneumo-rig " PNEUMO_VERSION
                ": the virtual electropneumatic bench (ISO 6358 valves with spool lag and\n"
                "leakage, Stribeck friction that sticks, end stops, 16-bit sensors).\n"

@@ -7,6 +7,8 @@
 #include <memory>
 #include <string>
 
+#include "cli_checks.hpp"
+#include "pneumo/model/atomic_file.hpp"
 #include "pneumo/model/log_io.hpp"
 #include "pneumo/rig/experiments.hpp"
 #include "pneumo/rig/rig_params.hpp"
@@ -29,6 +31,7 @@ struct RecordArgs {
 void RunRecord(const RecordArgs& args) {
   rig::RigParams params =
       args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
+  model::CheckWritable(args.output_path);  // before the experiment, not after
   if (args.mass_kg > 0.0) params.mass_kg = args.mass_kg;
   rig::TrackingExperimentOptions options;
   options.duration_s = args.duration_s;
@@ -74,19 +77,27 @@ void AddRecordCommand(CLI::App* app) {
   sub->add_option("--experiment", args->experiment, "Experiment to run")
       ->check(CLI::IsMember({"tracking"}))
       ->capture_default_str();
-  sub->add_option("--duration", args->duration_s, "Duration [s]")
-      ->check(CLI::PositiveNumber)
+  // At most a day: the log is held in memory (21.6 million samples at 4 ms).
+  sub->add_option("--duration", args->duration_s, "Duration [s], up to a day")
+      ->check(apps::Positive())
+      ->check(apps::FiniteRange(0.0, 86400.0))
       ->capture_default_str();
   sub->add_option("--prbs-amplitude", args->prbs_amplitude_V, "PRBS amplitude added to u [V]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(apps::FiniteRange(0.0, 1000.0))
       ->capture_default_str();
   sub->add_option("--mass", args->mass_kg, "Moving mass [kg] (default: the rig file's, 27)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--kp", args->kp_V_per_m, "Position gain [V/m]")->capture_default_str();
-  sub->add_option("--kd", args->kd_V_s_per_m, "Velocity gain [V s/m]")->capture_default_str();
+      ->check(apps::Positive())
+      ->check(apps::FiniteRange(0.0, 1e4));
+  sub->add_option("--kp", args->kp_V_per_m, "Position gain [V/m]")
+      ->check(apps::FiniteRange(-1e6, 1e6))
+      ->capture_default_str();
+  sub->add_option("--kd", args->kd_V_s_per_m, "Velocity gain [V s/m]")
+      ->check(apps::FiniteRange(-1e6, 1e6))
+      ->capture_default_str();
   sub->add_option("--rig", args->rig_path, "Rig parameters, pneumo.rig/1 JSON (default: built-in)")
       ->check(CLI::ExistingFile);
   sub->add_option("--seed", args->seed, "Seed of the reference, PRBS and sensor noise")
+      ->check(apps::NotNegative())
       ->capture_default_str();
   sub->add_option("-o,--output", args->output_path, "Output log (pneumo.log/1 CSV)")->required();
   sub->footer(

@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <atomic>
 #include <csignal>
 #include <cstdint>
@@ -12,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "cli_checks.hpp"
 #include "pneumo/rig/bench_server.hpp"
 #include "pneumo/rig/rig_params.hpp"
 
@@ -32,6 +35,12 @@ struct ServeArgs {
 void RunServe(ServeArgs* args) {
   const rig::RigParams params =
       args->rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args->rig_path);
+  if (std::abs(args->options.initial_position_m) > params.upper_stop_m()) {
+    char text[160];
+    std::snprintf(text, sizeof text, "--initial-position: %g m is outside the rig's end stops, +-%g m",
+                  args->options.initial_position_m, params.upper_stop_m());
+    throw std::runtime_error(text);
+  }
   args->options.host = args->host;
   args->options.port = static_cast<std::uint16_t>(args->port);
   rig::BenchServer server(params, args->options);
@@ -83,33 +92,40 @@ void AddServeCommand(CLI::App* app) {
   sub->add_option("--rig", args->rig_path, "Rig parameters, pneumo.rig/1 JSON (default: built-in)")
       ->check(CLI::ExistingFile);
   sub->add_option("--seed", o.seed, "Seed of the sensor noise and the fault draws")
+      ->check(apps::NotNegative())
       ->capture_default_str();
-  sub->add_option("--duration", o.duration_s, "Session length [s] (0: until the controller stops)")
-      ->check(CLI::NonNegativeNumber)
+  sub->add_option("--duration", o.duration_s, "Session length [s] (0: until the controller stops), up to a day")
+      ->check(apps::FiniteRange(0.0, 86400.0))
       ->capture_default_str();
   sub->add_option("--connect-timeout", o.connect_timeout_s,
                   "Give up when no controller connects within this [s] (0: wait forever)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(apps::FiniteRange(0.0, 86400.0))
       ->capture_default_str();
-  sub->add_option("--initial-position", o.initial_position_m, "Carriage position at start [m]")
+  sub->add_option("--initial-position", o.initial_position_m, "Carriage position at start [m] (within the rig's end stops)")
+      ->check(apps::FiniteRange(-5.0, 5.0))
       ->capture_default_str();
   sub->add_option("--watchdog", o.watchdog_samples, "Samples without a command before u = 0")
-      ->check(CLI::PositiveNumber)
+      ->check(apps::NotNegative())
+      ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   sub->add_flag("--rt", args->rt, "Ask for SCHED_FIFO and locked memory (says so when refused)");
   auto* faults = sub->add_option_group("Fault injection");
   faults->add_option("--drop-fraction", o.faults.drop_fraction,
                      "Drop this fraction of datagrams, each way")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(apps::FiniteRange(0.0, 1.0));
   faults->add_option("--delay-fraction", o.faults.delay_fraction,
                      "Send this fraction of measurements --delay-ms late")
-      ->check(CLI::Range(0.0, 1.0));
-  faults->add_option("--delay-ms", o.faults.delay_ms, "Delay of the delayed measurements [ms]")
-      ->check(CLI::NonNegativeNumber);
-  faults->add_option("--nan-after", o.faults.nan_after, "From this seq on, send p_P = NaN");
+      ->check(apps::FiniteRange(0.0, 1.0));
+  faults->add_option("--delay-ms", o.faults.delay_ms, "Delay of the delayed measurements [ms], up to 10 s")
+      ->check(apps::FiniteRange(0.0, 10000.0));
+  // Sequence numbers are uint32 (formats.md).
+  faults->add_option("--nan-after", o.faults.nan_after, "From this seq on, send p_P = NaN")
+      ->check(apps::NotNegative())->check(CLI::Range(0L, 4294967295L));
   faults->add_option("--freeze-after", o.faults.freeze_after,
-                     "From this seq on, repeat the sensors' previous values");
-  faults->add_option("--stop-after", o.faults.stop_after, "Go silent after sending this seq");
+                     "From this seq on, repeat the sensors' previous values")
+      ->check(apps::NotNegative())->check(CLI::Range(0L, 4294967295L));
+  faults->add_option("--stop-after", o.faults.stop_after, "Go silent after sending this seq")
+      ->check(apps::NotNegative())->check(CLI::Range(0L, 4294967295L));
   sub->footer(
       "Example:\n"
       "  pneumo-rig serve --port 5555 --seed 3 &\n"

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cli_checks.hpp"
 #include "pneumo/model/atomic_file.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/log_io.hpp"
@@ -80,6 +81,11 @@ int Run(const Args& args) {
   const runtime::TrajectoryChoice choice = runtime::ChooseTrajectory(
       gains, args.gains_path, given, args.trajectory_path, args.allow_other_trajectory);
   const model::Trajectory& trajectory = choice.trajectory;
+  // Before the bench moves: a reference beyond the stroke would drive the carriage into a stop.
+  model::CheckWithinStroke(trajectory,
+                           args.trajectory_path.empty() ? args.gains_path + " (its trajectory)"
+                                                        : args.trajectory_path,
+                           gains.model.geometry.stroke_m, "the stroke of " + args.gains_path + "'s model");
   std::string trajectory_note;
   if (choice.source == "validated") {
     trajectory_note = "the one the gains were validated on (" + args.gains_path +
@@ -171,6 +177,9 @@ int Run(const Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Until the session installs its stop handlers: a kill while a file is written leaves no
+  // temporary file (afterwards a signal only stops the run, and the log is written whole).
+  pneumo::model::RemoveTemporaryFilesOnSignals();
   CLI::App app{"pneumo-run " PNEUMO_VERSION
                ": drives a bench with a pneumo.gains/1 file. Runs the trajectory, writes the\n"
                "run as pneumo.log/1 and prints the loop's statistics and the tracking metrics.\n"
@@ -193,7 +202,9 @@ int main(int argc, char** argv) {
   app.add_option("--log", args.log_path, "Write the run here (pneumo.log/1 CSV)");
   app.add_option("--rig", args.rig_path, "--bench sim: rig parameters (pneumo.rig/1)")
       ->check(CLI::ExistingFile);
-  app.add_option("--seed", args.seed, "--bench sim: sensor noise seed")->capture_default_str();
+  app.add_option("--seed", args.seed, "--bench sim: sensor noise seed")
+      ->check(pneumo::apps::NotNegative())
+      ->capture_default_str();
   app.add_flag("--sim-real-time", args.sim_real_time,
                "--bench sim: pace the virtual rig at the sample time (default: simulated time)");
   app.add_flag("--rt", args.rt, "Ask for SCHED_FIFO and locked memory (says so when refused)");

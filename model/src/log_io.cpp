@@ -91,6 +91,23 @@ void CheckPositionsWithinStroke(const RigLog& log, const std::string& name, doub
   check(log.y_ref_m, "y_ref");
 }
 
+void CheckPressuresWithinSupply(const RigLog& log, const std::string& name, double supply_Pa,
+                                const std::string& supply_source) {
+  const double limit = 1.5 * supply_Pa;
+  const auto check = [&](const std::vector<double>& column, const char* column_name) {
+    for (std::size_t i = 0; i < column.size(); ++i) {
+      if (column[i] <= limit) continue;
+      const int line = log.first_data_line > 0 ? log.first_data_line + static_cast<int>(i) : 0;
+      throw FormatError(Location(name, line, column_name) + ": " + detail::FormatDouble(column[i]) +
+                        " Pa is above 1.5 x the supply pressure of " + supply_source + " (" +
+                        detail::FormatDouble(supply_Pa) +
+                        " Pa): the model's pressures stay below the supply");
+    }
+  };
+  check(log.p_P_Pa, "p_P");
+  check(log.p_N_Pa, "p_N");
+}
+
 RigLog ReadLog(const std::string& path) { return ParseLog(ReadWholeFile(path), path); }
 
 std::string FormatLog(const RigLog& log) {

@@ -45,7 +45,12 @@ void CheckFlowPolynomial(const JsonObject& o, std::string_view key, const std::v
     if (q < lowest) lowest = q, lowest_p = x;
   }
   if (!is_psi) return;
-  if (!(peak > 0.0) || lowest < -limits::kPsiNegativeFraction * peak) {
+  if (!(peak > 0.0)) {
+    o.Fail(key, "psi must be positive (formats.md) on [exhaust, supply]: it is " +
+                    detail::NumberText(lowest) + " " + unit + " at " + detail::NumberText(lowest_p) +
+                    " bar and nowhere above 0");
+  }
+  if (lowest < -limits::kPsiNegativeFraction * peak) {
     o.Fail(key, "psi must be positive (formats.md) on [exhaust, supply]: it is " +
                     detail::NumberText(lowest) + " " + unit + " at " + detail::NumberText(lowest_p) +
                     " bar, its peak " + detail::NumberText(peak) +

@@ -230,6 +230,13 @@ TEST(HostileLog, PositionsOutsideTheModelsStrokeNameTheLine) {
   EXPECT_NO_THROW(CheckPositionsWithinStroke(log, "l.csv", 10.0, "a long one"));
 }
 
+TEST(HostileLog, PressuresFarAboveTheSupplyNameTheLine) {
+  const RigLog log = ParseLog(Log("0,0,4e5,4e5,0\n0.004,0,4e5,2e6,0\n"), "l.csv");
+  EXPECT_THAT([&] { CheckPressuresWithinSupply(log, "l.csv", 7e5, "m.json"); },
+              Throws("l.csv:5: column 'p_N': 2000000 Pa is above 1.5 x the supply pressure of m.json"));
+  EXPECT_NO_THROW(CheckPressuresWithinSupply(log, "l.csv", 2e6, "m.json"));
+}
+
 TEST(HostileFlow, AbsurdFlowIsRefusedWithItsLine) {
   EXPECT_THAT([&] { ParseFlow("# pneumo.flow/1\nu[V],p[Pa],qm[kg/s]\n2,3e5,0.004\n2,3e5,10\n", "f.csv"); },
               Throws("f.csv:4: column 'qm'", "out of range"));

@@ -22,8 +22,10 @@ MassRange ParseMassRange(const std::string& text) {
   const auto colon = text.find(':');
   if (colon == std::string::npos) throw fail("no ':'");
   const MassRange r{number(text.substr(0, colon), "LO"), number(text.substr(colon + 1), "HI")};
-  if (!std::isfinite(r.lo_kg) || !std::isfinite(r.hi_kg) || !(r.lo_kg > 0.0) || !(r.hi_kg >= r.lo_kg))
-    throw fail("needs 0 < LO <= HI");
+  // 10 t at most, as a model's mass (model/limits.hpp).
+  if (!std::isfinite(r.lo_kg) || !std::isfinite(r.hi_kg) || !(r.lo_kg > 0.0) || !(r.hi_kg >= r.lo_kg) ||
+      r.hi_kg > 1e4)
+    throw fail("needs 0 < LO <= HI <= 10000");
   return r;
 }
 

@@ -107,6 +107,11 @@ enum class IdentifyStatus {
 };
 const char* ToString(IdentifyStatus status);
 
+// Initializes the solver's logging (glog, under Ceres) once per process, quietly: errors only,
+// to stderr, no log files. Without it Ceres opens stderr with "WARNING: Logging before
+// InitGoogleLogging()". For main(); `program` is argv[0].
+void InitSolverLogging(const char* program);
+
 // Fit figures of one log: NRMSE fit % = 100 (1 - |x_model - x| / |x - mean x|).
 struct LogFit {
   std::string name;

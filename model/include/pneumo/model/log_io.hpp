@@ -47,6 +47,12 @@ RigLog ParseLog(const std::string& text, const std::string& name);
 void CheckPositionsWithinStroke(const RigLog& log, const std::string& name, double stroke_m,
                                 const std::string& stroke_source);
 
+// Throws FormatError "NAME:LINE: column 'p_P': 2e6 Pa is above 1.5 x the supply of SOURCE" unless
+// every pressure is at most 1.5 x `supply_Pa`: the model's flows vanish at the supply, so its
+// pressures stay below it; half as much again is a wrong unit or a wrong rig, not noise.
+void CheckPressuresWithinSupply(const RigLog& log, const std::string& name, double supply_Pa,
+                                const std::string& supply_source);
+
 // Writes t[s],u[V],p_P[Pa],p_N[Pa],y[m] plus the optional columns that are not empty, with enough
 // digits to round-trip. Known metadata fields are written from the parsed values.
 void WriteLog(const std::string& path, const RigLog& log);
