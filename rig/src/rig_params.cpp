@@ -9,6 +9,7 @@
 
 #include "pneumo/model/errors.hpp"
 #include "pneumo/model/json_io.hpp"
+#include "pneumo/model/limits.hpp"
 
 namespace pneumo::rig {
 namespace {
@@ -20,10 +21,39 @@ struct Range {
   std::function<bool(double)> ok;
   const char* expected;
 };
-const Range kPositive{[](double x) { return x > 0.0; }, "a number > 0"};
-const Range kNonNegative{[](double x) { return x >= 0.0; }, "a number >= 0"};
 const Range kOpenUnit{[](double x) { return x > 0.0 && x < 1.0; }, "a number in (0, 1)"};
 const Range kFraction{[](double x) { return x >= 0.0 && x < 1.0; }, "a number in [0, 1)"};
+// What a rig can mean (model/limits.hpp says why each bound is far outside any real one).
+namespace L = model::limits;
+const Range kArea{[](double x) { return x > 0.0 && x <= L::kMaxAreaM2; }, "a number in (0, 1] (m^2)"};
+const Range kVolume{[](double x) { return x > 0.0 && x <= L::kMaxVolumeM3; }, "a number in (0, 1] (m^3)"};
+const Range kStroke{[](double x) { return x > 0.0 && x <= L::kMaxStrokeM; }, "a number in (0, 10] (m)"};
+const Range kPolytropic{[](double x) { return x >= 1.0 && x <= 1.67; },
+                        "a number in [1, 1.67] (isothermal to adiabatic monatomic)"};
+const Range kGasConstant{[](double x) { return x >= L::kMinGasConstant && x <= L::kMaxGasConstant; },
+                         "a number in [100, 10000] (air 287, hydrogen 4124 J/(kg K))"};
+const Range kTemperature{[](double x) { return x > 0.0 && x <= L::kMaxTemperatureK; },
+                         "a number in (0, 1000] (K)"};
+const Range kConductance{[](double x) { return x > 0.0 && x <= 1e-5; },
+                         "a number in (0, 1e-5] (1000 times the paper's valve)"};
+const Range kSpoolTime{[](double x) { return x > 0.0 && x <= 1.0; }, "a number in (0, 1] (s)"};
+const Range kVoltage{[](double x) { return x > 0.0 && x <= L::kMaxVoltageV; }, "a number in (0, 1000] (V)"};
+const Range kDensity{[](double x) { return x > 0.0 && x <= 100.0; }, "a number in (0, 100] (kg/m^3)"};
+const Range kForce{[](double x) { return x >= 0.0 && x <= L::kMaxForceN; }, "a number in [0, 1e6] (N)"};
+const Range kVelocity{[](double x) { return x > 0.0 && x <= L::kMaxVelocityMS; }, "a number in (0, 100] (m/s)"};
+const Range kViscous{[](double x) { return x >= 0.0 && x <= L::kMaxViscousNsPerM; },
+                     "a number in [0, 1e6] (N s/m)"};
+const Range kPositionNoise{[](double x) { return x >= 0.0 && x <= L::kMaxStrokeM; }, "a number in [0, 10] (m)"};
+const Range kPressureNoise{[](double x) { return x >= 0.0 && x <= L::kMaxPressurePa; },
+                           "a number in [0, 1e7] (Pa)"};
+const Range kPressure{[](double x) { return x > 0.0 && x <= L::kMaxPressurePa; },
+                      "a number in (0, 1e7] (Pa, up to 100 bar)"};
+const Range kVelocityNoise{[](double x) { return x >= 0.0 && x <= L::kMaxVelocityMS; }, "a number in [0, 100] (m/s)"};
+const Range kCutoff{[](double x) { return x > 0.0 && x <= 1e5; }, "a number in (0, 1e5] (Hz)"};
+const Range kMass{[](double x) { return x > 0.0 && x <= L::kMaxMassKg; }, "a number in (0, 10000] (kg)"};
+const Range kMargin{[](double x) { return x >= 0.0 && x <= L::kMaxStrokeM; }, "a number in [0, 10] (m)"};
+const Range kSampleTime{[](double x) { return x >= L::kMinSampleTimeS && x <= L::kMaxSampleTimeS; },
+                        "a number in [0.0001, 1] (s)"};
 
 // Reads the optional members of one JSON object, remembering which keys it knows, so that
 // Finish() can reject the rest by name.
@@ -100,14 +130,14 @@ void ReadObject(ObjectReader* parent, const std::string& key, Fill fill) {
 }
 
 void ReadValve(ObjectReader* r, ValveParams* v) {
-  r->Number("sonic_conductance_max_m3_per_s_Pa", &v->sonic_conductance_max_m3_per_s_Pa, kPositive);
+  r->Number("sonic_conductance_max_m3_per_s_Pa", &v->sonic_conductance_max_m3_per_s_Pa, kConductance);
   r->Number("critical_ratio", &v->critical_ratio, kOpenUnit);
   r->Number("laminar_ratio", &v->laminar_ratio, kOpenUnit);
   r->Number("leakage_fraction", &v->leakage_fraction, kFraction);
-  r->Number("spool_time_constant_s", &v->spool_time_constant_s, kPositive);
-  r->Number("u_max_V", &v->u_max_V, kPositive);
-  r->Number("reference_density_kg_m3", &v->reference_density_kg_m3, kPositive);
-  r->Number("reference_temperature_K", &v->reference_temperature_K, kPositive);
+  r->Number("spool_time_constant_s", &v->spool_time_constant_s, kSpoolTime);
+  r->Number("u_max_V", &v->u_max_V, kVoltage);
+  r->Number("reference_density_kg_m3", &v->reference_density_kg_m3, kDensity);
+  r->Number("reference_temperature_K", &v->reference_temperature_K, kTemperature);
   if (v->laminar_ratio <= v->critical_ratio) {
     r->Fail(r->PathOf("laminar_ratio"), "expected a number > critical_ratio");
   }
@@ -140,44 +170,44 @@ RigParams RigParamsFromJson(const json& j, const std::string& name) {
   }
 
   ReadObject(&top, "geometry", [&](ObjectReader* r) {
-    r->Number("area_P_m2", &p.geometry.area_P_m2, kPositive);
-    r->Number("area_N_m2", &p.geometry.area_N_m2, kPositive);
-    r->Number("dead_volume_P_m3", &p.geometry.dead_volume_P_m3, kPositive);
-    r->Number("dead_volume_N_m3", &p.geometry.dead_volume_N_m3, kPositive);
-    r->Number("stroke_m", &p.geometry.stroke_m, kPositive);
+    r->Number("area_P_m2", &p.geometry.area_P_m2, kArea);
+    r->Number("area_N_m2", &p.geometry.area_N_m2, kArea);
+    r->Number("dead_volume_P_m3", &p.geometry.dead_volume_P_m3, kVolume);
+    r->Number("dead_volume_N_m3", &p.geometry.dead_volume_N_m3, kVolume);
+    r->Number("stroke_m", &p.geometry.stroke_m, kStroke);
   });
   ReadObject(&top, "gas", [&](ObjectReader* r) {
-    r->Number("polytropic_k", &p.gas.polytropic_k, kPositive);
-    r->Number("r_J_per_kg_K", &p.gas.r_J_per_kg_K, kPositive);
-    r->Number("temperature_K", &p.gas.temperature_K, kPositive);
+    r->Number("polytropic_k", &p.gas.polytropic_k, kPolytropic);
+    r->Number("r_J_per_kg_K", &p.gas.r_J_per_kg_K, kGasConstant);
+    r->Number("temperature_K", &p.gas.temperature_K, kTemperature);
   });
   ReadObject(&top, "valve_P", [&](ObjectReader* r) { ReadValve(r, &p.valve_P); });
   ReadObject(&top, "valve_N", [&](ObjectReader* r) { ReadValve(r, &p.valve_N); });
   ReadObject(&top, "friction", [&](ObjectReader* r) {
-    r->Number("coulomb_N", &p.friction.coulomb_N, kNonNegative);
-    r->Number("static_N", &p.friction.static_N, kNonNegative);
-    r->Number("stribeck_velocity_m_s", &p.friction.stribeck_velocity_m_s, kPositive);
-    r->Number("viscous_N_s_per_m", &p.friction.viscous_N_s_per_m, kNonNegative);
+    r->Number("coulomb_N", &p.friction.coulomb_N, kForce);
+    r->Number("static_N", &p.friction.static_N, kForce);
+    r->Number("stribeck_velocity_m_s", &p.friction.stribeck_velocity_m_s, kVelocity);
+    r->Number("viscous_N_s_per_m", &p.friction.viscous_N_s_per_m, kViscous);
     if (p.friction.static_N < p.friction.coulomb_N) {
       r->Fail(r->PathOf("static_N"), "expected a number >= coulomb_N");
     }
   });
   ReadObject(&top, "sensors", [&](ObjectReader* r) {
-    r->Number("position_noise_m", &p.sensors.position_noise_m, kNonNegative);
-    r->Number("pressure_noise_Pa", &p.sensors.pressure_noise_Pa, kNonNegative);
+    r->Number("position_noise_m", &p.sensors.position_noise_m, kPositionNoise);
+    r->Number("pressure_noise_Pa", &p.sensors.pressure_noise_Pa, kPressureNoise);
     r->Integer("adc_bits", &p.sensors.adc_bits, 1, 32);
-    r->Number("position_span_m", &p.sensors.position_span_m, kPositive);
-    r->Number("pressure_span_Pa", &p.sensors.pressure_span_Pa, kPositive);
-    r->Number("velocity_cutoff_Hz", &p.sensors.velocity_cutoff_Hz, kPositive);
-    r->Number("velocity_noise_m_s", &p.sensors.velocity_noise_m_s, kNonNegative);
-    r->Number("velocity_span_m_s", &p.sensors.velocity_span_m_s, kPositive);
+    r->Number("position_span_m", &p.sensors.position_span_m, kStroke);
+    r->Number("pressure_span_Pa", &p.sensors.pressure_span_Pa, kPressure);
+    r->Number("velocity_cutoff_Hz", &p.sensors.velocity_cutoff_Hz, kCutoff);
+    r->Number("velocity_noise_m_s", &p.sensors.velocity_noise_m_s, kVelocityNoise);
+    r->Number("velocity_span_m_s", &p.sensors.velocity_span_m_s, kVelocity);
   });
-  top.Number("mass_kg", &p.mass_kg, kPositive);
-  top.Number("atmospheric_pressure_Pa", &p.atmospheric_pressure_Pa, kPositive);
-  top.Number("supply_pressure_Pa", &p.supply_pressure_Pa, kPositive);
-  top.Number("exhaust_pressure_Pa", &p.exhaust_pressure_Pa, kPositive);
-  top.Number("end_stop_margin_m", &p.end_stop_margin_m, kNonNegative);
-  top.Number("sample_time_s", &p.sample_time_s, kPositive);
+  top.Number("mass_kg", &p.mass_kg, kMass);
+  top.Number("atmospheric_pressure_Pa", &p.atmospheric_pressure_Pa, kPressure);
+  top.Number("supply_pressure_Pa", &p.supply_pressure_Pa, kPressure);
+  top.Number("exhaust_pressure_Pa", &p.exhaust_pressure_Pa, kPressure);
+  top.Number("end_stop_margin_m", &p.end_stop_margin_m, kMargin);
+  top.Number("sample_time_s", &p.sample_time_s, kSampleTime);
   top.Finish();
 
   if (p.supply_pressure_Pa <= p.exhaust_pressure_Pa) {

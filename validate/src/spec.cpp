@@ -50,7 +50,8 @@ Spec SpecFromJson(const json& j, const std::string& name) {
   if (j.contains("description")) s.description = String(j, "description", name, "");
   if (j.contains("sliding_band_m_s")) {
     s.sliding_band_m_s = Number(j, "sliding_band_m_s", name, "");
-    if (!(s.sliding_band_m_s > 0.0)) Fail(name, "/sliding_band_m_s", "expected a positive number");
+    if (!(s.sliding_band_m_s > 0.0 && s.sliding_band_m_s <= 100.0))
+      Fail(name, "/sliding_band_m_s", "expected a positive number of m/s up to 100 (a carriage runs below 2 m/s)");
   }
   if (!j.contains("rules") || !j.at("rules").is_array() || j.at("rules").empty())
     Fail(name, "/rules", "expected a non-empty array of rules");
@@ -82,7 +83,10 @@ Spec SpecFromJson(const json& j, const std::string& name) {
              {"max_failed_runs", "max_failure_probability", "confidence", "fail_on_counterexample"});
     if (v.contains("max_failed_runs")) {
       const double n = Number(v, "max_failed_runs", name, "/verdict");
-      if (n < 0 || n != std::floor(n)) Fail(name, "/verdict/max_failed_runs", "expected a count >= 0");
+      // No validation runs more than 10 000 000 random samples (--runs); a larger count means
+      // nothing and would not fit a size_t (1e300).
+      if (n < 0 || n != std::floor(n) || n > 1e7)
+        Fail(name, "/verdict/max_failed_runs", "expected a count in [0, 10000000] (no validation runs more), found " + v.at("max_failed_runs").dump());
       s.max_failed_runs = static_cast<std::size_t>(n);
     }
     if (v.contains("max_failure_probability")) {
