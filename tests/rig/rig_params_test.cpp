@@ -78,11 +78,26 @@ TEST(RigParams, UnknownKeyIsAnErrorNamingItsPath) {
               HasSubstr("rig.json: /mass: unknown key"));
 }
 
+// Values a rig cannot mean (model/limits.hpp): a file may spell them, the rig may not run them
+// (a sample time of 1e-9 s never ends, 1e300 kg overflows).
+TEST(RigParams, AbsurdValuesAreErrorsNamingTheirRange) {
+  EXPECT_THAT(ErrorOf({{"schema", "pneumo.rig/1"}, {"mass_kg", 1e300}}),
+              HasSubstr("rig.json: /mass_kg: expected a number in (0, 10000] (kg), got 1e+300"));
+  EXPECT_THAT(ErrorOf({{"schema", "pneumo.rig/1"}, {"sample_time_s", 1e-9}}),
+              HasSubstr("rig.json: /sample_time_s: expected a number in [0.0001, 1] (s)"));
+  EXPECT_THAT(ErrorOf({{"schema", "pneumo.rig/1"}, {"gas", {{"polytropic_k", 40.0}}}}),
+              HasSubstr("rig.json: /gas/polytropic_k: expected a number in [1, 1.67]"));
+  EXPECT_THAT(ErrorOf({{"schema", "pneumo.rig/1"}, {"supply_pressure_Pa", 1e308}}),
+              HasSubstr("rig.json: /supply_pressure_Pa: expected a number in (0, 1e7]"));
+  EXPECT_THAT(ErrorOf({{"schema", "pneumo.rig/1"}, {"valve_P", {{"spool_time_constant_s", 1e300}}}}),
+              HasSubstr("rig.json: /valve_P/spool_time_constant_s: expected a number in (0, 1] (s)"));
+}
+
 TEST(RigParams, InvalidValueIsAnErrorNamingItsPath) {
   EXPECT_THAT(ErrorOf({{"schema", "pneumo.rig/1"}, {"mass_kg", "heavy"}}),
-              HasSubstr("rig.json: /mass_kg: expected a number > 0"));
+              HasSubstr("rig.json: /mass_kg: expected a number in (0, 10000] (kg)"));
   EXPECT_THAT(ErrorOf({{"schema", "pneumo.rig/1"}, {"mass_kg", -3}}),
-              HasSubstr("rig.json: /mass_kg: expected a number > 0, got -3"));
+              HasSubstr("rig.json: /mass_kg: expected a number in (0, 10000] (kg), got -3"));
   EXPECT_THAT(ErrorOf({{"schema", "pneumo.rig/1"}, {"valve_N", {{"critical_ratio", 1.2}}}}),
               HasSubstr("rig.json: /valve_N/critical_ratio: expected a number in (0, 1)"));
   EXPECT_THAT(ErrorOf({{"schema", "pneumo.rig/1"}, {"friction", {{"static_N", 10.0}}}}),
