@@ -12,15 +12,40 @@ endif()
 option(PNEUMO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PNEUMO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PNEUMO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PNEUMO_TSAN "Build with ThreadSanitizer (tests of the threaded code: ctest -L threads)" OFF)
+option(PNEUMO_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 option(PNEUMO_WERROR "Treat warnings as errors" OFF)
+if(PNEUMO_TSAN AND (PNEUMO_SANITIZE OR PNEUMO_FUZZ))
+  message(FATAL_ERROR "PNEUMO_TSAN cannot be combined with PNEUMO_SANITIZE or PNEUMO_FUZZ "
+                      "(ThreadSanitizer excludes AddressSanitizer): use separate build folders")
+endif()
+if(PNEUMO_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "PNEUMO_FUZZ needs clang (libFuzzer), e.g. "
+                      "CC=clang-14 CXX=clang++-14 cmake -B build-fuzz -DPNEUMO_FUZZ=ON")
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 if(PNEUMO_WERROR)
   add_compile_options(-Werror)
 endif()
+# float-cast-overflow is not part of -fsanitize=undefined (gcc or clang): a double -> size_t cast
+# of an absurd ratio (1e300 s / 0.004 s) is caught only with it.
+set(PNEUMO_UBSAN_CHECKS undefined,float-cast-overflow)
 if(PNEUMO_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,${PNEUMO_UBSAN_CHECKS} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=${PNEUMO_UBSAN_CHECKS})
+  add_link_options(-fsanitize=address,${PNEUMO_UBSAN_CHECKS})
+endif()
+if(PNEUMO_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+# Every library is instrumented for coverage and sanitized; only the fuzz targets link libFuzzer's
+# main (fuzz/CMakeLists.txt).
+if(PNEUMO_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,${PNEUMO_UBSAN_CHECKS}
+                      -fno-sanitize-recover=${PNEUMO_UBSAN_CHECKS} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,${PNEUMO_UBSAN_CHECKS})
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -51,4 +76,7 @@ endif()
 if(PNEUMO_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(benchmarks)
+endif()
+if(PNEUMO_FUZZ)
+  add_subdirectory(fuzz)
 endif()

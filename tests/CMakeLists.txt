@@ -1,9 +1,21 @@
 include(GoogleTest)
 
+# The tests that run threads (label `threads`): the Monte Carlo's thread pool (validate, and tune
+# through it), the branch-and-bound's (synthesize) and the runtime's logger thread, on the
+# in-process benches (simulated time). The ThreadSanitizer build (PNEUMO_TSAN) builds only these
+# stages and discovers only these tests: `ctest -L threads`.
+set(PNEUMO_THREAD_TESTS_validate "Validation.SameSeedGivesIdenticalResultsOnOneAndTwoThreads")
+set(PNEUMO_THREAD_TESTS_tune "TuneEvaluate.*")
+set(PNEUMO_THREAD_TESTS_synthesize "BbarBounds.*")
+set(PNEUMO_THREAD_TESTS_runtime "Controller.*:LinkSafety.*:CommandLag.*:SessionStart.*")
+
 # One test executable per stage folder: tests/<stage>/*_test.cpp -> pneumo_<stage>_tests.
 function(pneumo_add_tests stage)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*.cpp)
   if(NOT sources)
+    return()
+  endif()
+  if(PNEUMO_TSAN AND NOT DEFINED PNEUMO_THREAD_TESTS_${stage})
     return()
   endif()
   add_executable(pneumo_${stage}_tests ${sources})
@@ -12,8 +24,11 @@ function(pneumo_add_tests stage)
   target_compile_definitions(pneumo_${stage}_tests PRIVATE
     PNEUMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PNEUMO_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(PNEUMO_TSAN)
+    gtest_discover_tests(pneumo_${stage}_tests DISCOVERY_TIMEOUT 60
+                         TEST_FILTER "${PNEUMO_THREAD_TESTS_${stage}}" PROPERTIES LABELS threads)
   # Real-time loopback tests keep their 4 ms deadlines only when nothing runs beside them.
-  if(stage STREQUAL "runtime")
+  elseif(stage STREQUAL "runtime")
     gtest_discover_tests(pneumo_${stage}_tests DISCOVERY_TIMEOUT 60
                          PROPERTIES RUN_SERIAL TRUE LABELS realtime)
   else()
@@ -36,7 +51,9 @@ endforeach()
 option(PNEUMO_SLOW_TESTS "Build the whole-box tuning tests (tests/tune_slow)" ON)
 if(PNEUMO_SLOW_TESTS AND TARGET pneumo::tune)
   pneumo_add_tests(tune_slow pneumo::tune pneumo::rig)
-  add_dependencies(pneumo_tune_slow_tests pneumo pneumo-run)
+  if(TARGET pneumo_tune_slow_tests)
+    add_dependencies(pneumo_tune_slow_tests pneumo pneumo-run)
+  endif()
 endif()
 
 # The end-to-end tests run the CLIs: build them first.
@@ -49,8 +66,9 @@ if(TARGET pneumo_apps_tests)
   endforeach()
 endif()
 
-# The runtime's end-to-end tests run pneumo-rig serve and pneumo-run.
-if(TARGET pneumo_runtime_tests)
+# The runtime's end-to-end tests run pneumo-rig serve and pneumo-run (not among the `threads`
+# tests of the ThreadSanitizer build).
+if(TARGET pneumo_runtime_tests AND NOT PNEUMO_TSAN)
   add_dependencies(pneumo_runtime_tests pneumo-run pneumo-rig)
 endif()
 
@@ -61,4 +79,13 @@ if(TARGET pneumo_identify_tests)
   find_package(Ceres REQUIRED)
   target_include_directories(pneumo_identify_tests PRIVATE ${PROJECT_SOURCE_DIR}/identify/src)
   target_link_libraries(pneumo_identify_tests PRIVATE Ceres::ceres)
+endif()
+
+# The sanitizer build checks that its UBSan catches an out-of-range double -> integer cast
+# (-fsanitize=float-cast-overflow is not part of -fsanitize=undefined).
+if(PNEUMO_SANITIZE)
+  add_executable(pneumo_float_cast_overflow_check sanitizer/float_cast_overflow_check.cpp)
+  add_test(NAME Sanitizer.FloatCastOverflowIsReported COMMAND pneumo_float_cast_overflow_check)
+  set_tests_properties(Sanitizer.FloatCastOverflowIsReported PROPERTIES
+    PASS_REGULAR_EXPRESSION "outside the range of representable values")
 endif()
