@@ -9,8 +9,9 @@
 
 namespace pneumo::model {
 
-nlohmann::json ReadJsonFile(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+nlohmann::json ReadJsonFile(const std::string& path) { return ParseJson(ReadWholeFile(path), path); }
+
+nlohmann::json ParseJson(const std::string& text, const std::string& path) {
   if (std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isspace(c); })) {
     throw FormatError(path + ": empty file, expected a JSON document");
   }
@@ -52,6 +53,13 @@ nlohmann::json ReadJsonFile(const std::string& path) {
         1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n');
     throw FormatError(Location(path, static_cast<int>(line), "") + ": invalid JSON (byte " +
                       std::to_string(e.byte) + "): " + e.what());
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond a double (1e999): "[json.exception.out_of_range.406] number overflow
+    // parsing '1e999'", said without the library's prefix.
+    std::string what = e.what();
+    if (const auto end = what.find("] "); what.starts_with("[json.") && end != std::string::npos)
+      what.erase(0, end + 2);
+    throw FormatError(path + ": invalid JSON: " + what + " (beyond the range of a double)");
   }
 }
 

@@ -648,6 +648,13 @@ TEST_F(JsonFiles, RefusesNestingDeeperThanAnyPneumoFileWithoutCrashing) {
   EXPECT_NO_THROW(ReadJsonFile(Write("ok.json", R"({"fit": )" + ok + "}")));
 }
 
+// Found by fuzz/json_readers_fuzz (corpus: huge_numbers.json): nlohmann's out_of_range escaped.
+TEST(JsonText, RefusesANumberBeyondADoubleWithAFormatError) {
+  EXPECT_THAT([] { ParseJson(R"({"schema": "pneumo.box/1", "phi_rel": 1e999})", "big.json"); },
+              Throws("big.json: invalid JSON: number overflow parsing '1e999'"));
+  EXPECT_THAT([] { ParseJson("-1e400", "neg.json"); }, Throws("neg.json", "number overflow"));
+}
+
 TEST_F(JsonFiles, NamesAnUnreadablePath) {
   const std::string path = PathOf("absent.json");
   EXPECT_THAT([&] { ReadJsonFile(path); }, ThrowsMessage<std::runtime_error>(HasSubstr(path)));

@@ -35,6 +35,8 @@ inline constexpr int kMaxJsonDepth = 64;
 // Parses a file into JSON; FormatError with the line and column on a syntax error, naming the
 // JSON path of a key that appears twice in one object or of nesting deeper than kMaxJsonDepth.
 nlohmann::json ReadJsonFile(const std::string& path);
+// The same on text already in memory; `name` is used in messages.
+nlohmann::json ParseJson(const std::string& text, const std::string& name);
 
 Model ReadModel(const std::string& path);
 UncertaintyBox ReadBox(const std::string& path);
