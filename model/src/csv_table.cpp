@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <system_error>
+#include <unordered_map>
 
 #include "pneumo/model/errors.hpp"
 
@@ -101,12 +102,13 @@ std::vector<ColumnBinding> BindColumns(std::string_view header_line,
     if (comma == std::string_view::npos) break;
     begin = comma + 1;
   }
+  // By name, not pairwise: a hostile header of 10^5 columns must not take 10^10 comparisons.
+  std::unordered_map<std::string_view, std::size_t> first_field;
   for (std::size_t i = 0; i < fields.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (fields[i].name == fields[j].name) {
-        throw FormatError(Location(name, line, fields[i].name) + ": duplicate column (fields " +
-                          std::to_string(j + 1) + " and " + std::to_string(i + 1) + ")");
-      }
+    const auto [it, inserted] = first_field.emplace(fields[i].name, i);
+    if (!inserted) {
+      throw FormatError(Location(name, line, fields[i].name) + ": duplicate column (fields " +
+                        std::to_string(it->second + 1) + " and " + std::to_string(i + 1) + ")");
     }
   }
   std::vector<ColumnBinding> bindings(specs.size());
@@ -189,6 +191,12 @@ void ParseRow(std::string_view row,
                           ": expected a finite number, found " + Quote(field));
     }
     value = value * b.unit.multiply / b.unit.divide;
+    // 1e306 kPa is finite as written and +inf in Pa.
+    if (!std::isfinite(value)) {
+      throw FormatError(Location(name, line, std::string(specs[s].name)) + ": " + Quote(field) +
+                        " " + std::string(b.unit.name) + " is not a finite number in " +
+                        std::string(specs[s].units[0].name));
+    }
     std::vector<double>& column = table->columns[s];
     switch (specs[s].check) {
       case ColumnCheck::kNone:

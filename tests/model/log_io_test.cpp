@@ -234,6 +234,16 @@ TEST(LogReader, RejectsInfinity) {
               Throws("inf.csv:10: column 'v'", "finite"));
 }
 
+// Found by fuzz/log_reader_fuzz (corpus: huge_numbers.csv): finite as written, +inf in SI.
+TEST(LogReader, RejectsAValueThatIsInfiniteOnlyAfterUnitConversion) {
+  EXPECT_THAT(
+      [] { ParseLog("# pneumo.log/1\nt[s],u[V],p_P[kPa],p_N[Pa],y[m]\n0,0,1e306,4e5,0\n", "k.csv"); },
+      Throws("k.csv:3: column 'p_P': '1e306' kPa is not a finite number in Pa"));
+  EXPECT_THAT(
+      [] { ParseLog("# pneumo.log/1\nt[s],u[V],p_P[Pa],p_N[MPa],y[m]\n0,0,4e5,1.8e303,0\n", "m.csv"); },
+      Throws("m.csv:3: column 'p_N'", "not a finite number in Pa"));
+}
+
 TEST(LogReader, RejectsNonNumber) {
   auto rows = kGoodRows;
   rows[2] = "0.008,2.5,403000,398000,-0.1249x,0.002,-0.12495";
