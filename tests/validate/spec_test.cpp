@@ -60,6 +60,18 @@ TEST(Spec, ErrorsNameTheJsonPath) {
               ::testing::ThrowsMessage<model::FormatError>(HasSubstr("/verdict/confidence")));
 }
 
+// Found by fuzz/json_readers_fuzz (corpus: spec_max_failed_runs_1e300.json): the count was cast
+// to size_t, undefined behaviour that UBSan's float-cast-overflow reports.
+TEST(Spec, RefusesAFailedRunCountNoSizeHolds) {
+  nlohmann::json j = Minimal();
+  j["verdict"] = {{"max_failed_runs", 1e300}};
+  EXPECT_THAT([&] { SpecFromJson(j, "s.json"); },
+              ::testing::ThrowsMessage<model::FormatError>(
+                  HasSubstr("s.json: /verdict/max_failed_runs: expected a count of runs, at most 2^53")));
+  j["verdict"] = {{"max_failed_runs", 3}};
+  EXPECT_EQ(SpecFromJson(j, "s.json").max_failed_runs, 3u);
+}
+
 RunRecord MakeRun(std::size_t index, double max_error_m, double du_rms_V) {
   RunRecord r;
   r.sample.index = index;

@@ -83,6 +83,9 @@ Spec SpecFromJson(const json& j, const std::string& name) {
     if (v.contains("max_failed_runs")) {
       const double n = Number(v, "max_failed_runs", name, "/verdict");
       if (n < 0 || n != std::floor(n)) Fail(name, "/verdict/max_failed_runs", "expected a count >= 0");
+      // 1e300 is an integer too, but no count of runs (and no size_t: the cast is undefined).
+      if (n > 9007199254740992.0)
+        Fail(name, "/verdict/max_failed_runs", "expected a count of runs, at most 2^53");
       s.max_failed_runs = static_cast<std::size_t>(n);
     }
     if (v.contains("max_failure_probability")) {
