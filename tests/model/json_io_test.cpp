@@ -584,6 +584,32 @@ TEST(TrajectoryFile, RejectsMissingOrEmptySegments) {
   EXPECT_THAT([&] { TrajectoryFromJson(j, "t.json"); }, Throws("/initial_position_m: missing"));
 }
 
+// A 1e300 s hold is a sample count no integer holds (a double -> size_t cast that UBSan's
+// float-cast-overflow reports in every simulation), a 5e-324 s move an infinite reference.
+TEST(TrajectoryFile, RejectsDurationsAndPositionsNoSimulationCanCount) {
+  json j = ExampleTrajectory();
+  j["segments"][0]["hold_s"] = 1e300;
+  EXPECT_THAT([&] { TrajectoryFromJson(j, "t.json"); },
+              Throws("t.json: /segments/0/hold_s: a segment lasts between 1 ms and 1 h, found 1e+300 s"));
+  j = ExampleTrajectory();
+  j["segments"][1]["duration_s"] = 5e-324;
+  EXPECT_THAT([&] { TrajectoryFromJson(j, "t.json"); },
+              Throws("t.json: /segments/1/duration_s: a segment lasts between 1 ms and 1 h"));
+  j = ExampleTrajectory();
+  j["segments"] = json::array();
+  for (int i = 0; i < 25; ++i) j["segments"].push_back({{"hold_s", 3600.0}});
+  EXPECT_THAT([&] { TrajectoryFromJson(j, "t.json"); },
+              Throws("t.json: /segments: the segments last 90000 s in all, more than a day"));
+  j = ExampleTrajectory();
+  j["segments"][1]["move_to_m"] = 1e308;
+  EXPECT_THAT([&] { TrajectoryFromJson(j, "t.json"); },
+              Throws("t.json: /segments/1/move_to_m: expected a position within +-10 m"));
+  j = ExampleTrajectory();
+  j["initial_position_m"] = -1e308;
+  EXPECT_THAT([&] { TrajectoryFromJson(j, "t.json"); },
+              Throws("t.json: /initial_position_m: expected a position within +-10 m"));
+}
+
 // ----- files
 
 TEST_F(JsonFiles, ModelFileRoundTripsBitwise) {
