@@ -248,6 +248,14 @@ CsvTable ParseCsvTable(std::string_view text,
   constexpr std::string_view kBom = "\xEF\xBB\xBF";
   if (text.starts_with(kBom)) text.remove_prefix(kBom.size());
   const std::vector<std::string_view> lines = SplitLines(text);
+  // A lone CR would be a line end to some tools and not to others (and a metadata value that
+  // holds one cannot be written back).
+  for (std::size_t l = 0; l < lines.size(); ++l) {
+    if (lines[l].find('\r') != std::string_view::npos) {
+      throw FormatError(Location(name, static_cast<int>(l + 1), "") +
+                        ": a carriage return inside the line (lines end with LF or CRLF)");
+    }
+  }
   const std::string expected = "# " + std::string(schema);
   if (lines.empty() || Trim(lines[0]) != expected) {
     throw FormatError(Location(name, 1, "") + ": expected '" + expected +

@@ -168,6 +168,19 @@ TEST(LogReader, AcceptsCrlfAndTrailingBlankLines) {
   EXPECT_EQ(log.y_ref_m.back(), -0.12495);
 }
 
+// Found by fuzz/log_reader_fuzz (corpus: crash_lone_cr_in_metadata.csv): a metadata key with a
+// lone CR was read, and the writer then refused to write the log back.
+TEST(LogReader, RejectsALoneCarriageReturnInsideALine) {
+  EXPECT_THAT(
+      [] {
+        ParseLog("# pneumo.log/1\n# supply_\rpressure_Pa: 7e5\nt[s],u[V],p_P[Pa],p_N[Pa],y[m]\n0,0,1,1,0\n",
+                 "cr.csv");
+      },
+      Throws("cr.csv:2: a carriage return inside the line"));
+  EXPECT_THAT([] { ParseLog("# pneumo.log/1\r\nt[s],u[V],p_P[Pa],p_N[Pa],y[m]\r\n0,0\r,1,1,0\r\n", "cr.csv"); },
+              Throws("cr.csv:3: a carriage return"));
+}
+
 TEST(LogReader, RejectsMissingSchemaLine) {
   EXPECT_THAT([] { ParseLog("t[s],u[V],p_P[Pa],p_N[Pa],y[m]\n0,0,1,1,0\n", "a.csv"); },
               Throws("a.csv:1: expected '# pneumo.log/1'"));
