@@ -7,6 +7,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libceres-dev libnlopt-cxx-dev coinor-libipopt-dev libboost-dev
   gnuplot-nox
+  clang-14 libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
