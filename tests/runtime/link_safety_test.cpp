@@ -173,7 +173,8 @@ TEST(SessionStart, TheLoggerRunsBeforeTheBenchIsStarted) {
   const RunReport r = RunScripted(&bench);
   ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
   EXPECT_EQ(bench.starts, 1);
-  EXPECT_EQ(bench.threads_at_start, threads_before + 1) << "the logger thread was not running";
+  // At least one more: ThreadSanitizer starts its own background thread with the first thread.
+  EXPECT_GE(bench.threads_at_start, threads_before + 1) << "the logger thread was not running";
 }
 
 TEST(SessionStart, RefusedGainsNeverStartTheBench) {
