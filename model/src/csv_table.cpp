@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <system_error>
+#include <unordered_map>
 
 #include "pneumo/model/errors.hpp"
 
@@ -102,12 +103,13 @@ std::vector<ColumnBinding> BindColumns(std::string_view header_line,
     if (comma == std::string_view::npos) break;
     begin = comma + 1;
   }
+  // By name, not pairwise: a hostile header of 10^5 columns must not take 10^10 comparisons.
+  std::unordered_map<std::string_view, std::size_t> first_field;
   for (std::size_t i = 0; i < fields.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (fields[i].name == fields[j].name) {
-        throw FormatError(Location(name, line, fields[i].name) + ": duplicate column (fields " +
-                          std::to_string(j + 1) + " and " + std::to_string(i + 1) + ")");
-      }
+    const auto [it, inserted] = first_field.emplace(fields[i].name, i);
+    if (!inserted) {
+      throw FormatError(Location(name, line, fields[i].name) + ": duplicate column (fields " +
+                        std::to_string(it->second + 1) + " and " + std::to_string(i + 1) + ")");
     }
   }
   std::vector<ColumnBinding> bindings(specs.size());
@@ -255,6 +257,14 @@ CsvTable ParseCsvTable(std::string_view text,
   constexpr std::string_view kBom = "\xEF\xBB\xBF";
   if (text.starts_with(kBom)) text.remove_prefix(kBom.size());
   const std::vector<std::string_view> lines = SplitLines(text);
+  // A lone CR would be a line end to some tools and not to others (and a metadata value that
+  // holds one cannot be written back).
+  for (std::size_t l = 0; l < lines.size(); ++l) {
+    if (lines[l].find('\r') != std::string_view::npos) {
+      throw FormatError(Location(name, static_cast<int>(l + 1), "") +
+                        ": a carriage return inside the line (lines end with LF or CRLF)");
+    }
+  }
   const std::string expected = "# " + std::string(schema);
   if (lines.empty() || Trim(lines[0]) != expected) {
     throw FormatError(Location(name, 1, "") + ": expected '" + expected +

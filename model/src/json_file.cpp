@@ -9,8 +9,9 @@
 
 namespace pneumo::model {
 
-nlohmann::json ReadJsonFile(const std::string& path) {
-  const std::string text = ReadWholeFile(path);
+nlohmann::json ReadJsonFile(const std::string& path) { return ParseJson(ReadWholeFile(path), path); }
+
+nlohmann::json ParseJson(const std::string& text, const std::string& path) {
   if (std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isspace(c); })) {
     throw FormatError(path + ": empty file, expected a JSON document");
   }

@@ -1,5 +1,9 @@
+#include <cmath>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 
+#include "csv_table.hpp"  // detail::FormatDouble
 #include "json_fields.hpp"
 #include "pneumo/model/errors.hpp"
 #include "pneumo/model/json_io.hpp"

@@ -586,6 +586,32 @@ TEST(TrajectoryFile, RejectsMissingOrEmptySegments) {
   EXPECT_THAT([&] { TrajectoryFromJson(j, "t.json"); }, Throws("/initial_position_m: missing"));
 }
 
+// A 1e300 s hold is a sample count no integer holds (a double -> size_t cast that UBSan's
+// float-cast-overflow reports in every simulation), a 5e-324 s move an infinite reference.
+TEST(TrajectoryFile, RejectsDurationsAndPositionsNoSimulationCanCount) {
+  json j = ExampleTrajectory();
+  j["segments"][0]["hold_s"] = 1e300;
+  EXPECT_THAT([&] { TrajectoryFromJson(j, "t.json"); },
+              Throws("t.json: /segments/0/hold_s: must be in [0.001, 3600], found 1e+300 (a segment lasts 1 ms to an hour)"));
+  j = ExampleTrajectory();
+  j["segments"][1]["duration_s"] = 5e-324;
+  EXPECT_THAT([&] { TrajectoryFromJson(j, "t.json"); },
+              Throws("t.json: /segments/1/duration_s: must be in [0.001, 3600], found 5e-324"));
+  j = ExampleTrajectory();
+  j["segments"] = json::array();
+  for (int i = 0; i < 25; ++i) j["segments"].push_back({{"hold_s", 3600.0}});
+  EXPECT_THAT([&] { TrajectoryFromJson(j, "t.json"); },
+              Throws("t.json: /segments/1: the trajectory lasts 7200 s up to here, more than an hour"));
+  j = ExampleTrajectory();
+  j["segments"][1]["move_to_m"] = 1e308;
+  EXPECT_THAT([&] { TrajectoryFromJson(j, "t.json"); },
+              Throws("t.json: /segments/1/move_to_m: must be in [-5, 5], found 1e+308"));
+  j = ExampleTrajectory();
+  j["initial_position_m"] = -1e308;
+  EXPECT_THAT([&] { TrajectoryFromJson(j, "t.json"); },
+              Throws("t.json: /initial_position_m: must be in [-5, 5], found -1e+308"));
+}
+
 // ----- files
 
 TEST_F(JsonFiles, ModelFileRoundTripsBitwise) {
@@ -648,6 +674,13 @@ TEST_F(JsonFiles, RefusesNestingDeeperThanAnyPneumoFileWithoutCrashing) {
   // kMaxJsonDepth - 1 levels of arrays inside the top object still parse.
   const std::string ok = std::string(kMaxJsonDepth - 1, '[') + std::string(kMaxJsonDepth - 1, ']');
   EXPECT_NO_THROW(ReadJsonFile(Write("ok.json", R"({"fit": )" + ok + "}")));
+}
+
+// Found by fuzz/json_readers_fuzz (corpus: huge_numbers.json): nlohmann's out_of_range escaped.
+TEST(JsonText, RefusesANumberBeyondADoubleWithAFormatError) {
+  EXPECT_THAT([] { ParseJson(R"({"schema": "pneumo.box/1", "phi_rel": 1e999})", "big.json"); },
+              Throws("big.json:1: the number 1e999 is out of the range of a double"));
+  EXPECT_THAT([] { ParseJson("-1e400", "neg.json"); }, Throws("neg.json:1: the number -1e400", "out of the range of a double"));
 }
 
 TEST_F(JsonFiles, NamesAnUnreadablePath) {

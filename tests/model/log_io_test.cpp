@@ -170,6 +170,19 @@ TEST(LogReader, AcceptsCrlfAndTrailingBlankLines) {
   EXPECT_EQ(log.y_ref_m.back(), -0.12495);
 }
 
+// Found by fuzz/log_reader_fuzz (corpus: crash_lone_cr_in_metadata.csv): a metadata key with a
+// lone CR was read, and the writer then refused to write the log back.
+TEST(LogReader, RejectsALoneCarriageReturnInsideALine) {
+  EXPECT_THAT(
+      [] {
+        ParseLog("# pneumo.log/1\n# supply_\rpressure_Pa: 7e5\nt[s],u[V],p_P[Pa],p_N[Pa],y[m]\n0,0,1,1,0\n",
+                 "cr.csv");
+      },
+      Throws("cr.csv:2: a carriage return inside the line"));
+  EXPECT_THAT([] { ParseLog("# pneumo.log/1\r\nt[s],u[V],p_P[Pa],p_N[Pa],y[m]\r\n0,0\r,1,1,0\r\n", "cr.csv"); },
+              Throws("cr.csv:3: a carriage return"));
+}
+
 TEST(LogReader, RejectsMissingSchemaLine) {
   EXPECT_THAT([] { ParseLog("t[s],u[V],p_P[Pa],p_N[Pa],y[m]\n0,0,1,1,0\n", "a.csv"); },
               Throws("a.csv:1: expected '# pneumo.log/1'"));
@@ -234,6 +247,16 @@ TEST(LogReader, RejectsInfinity) {
   rows[1] = "0.004,1.5,402000,399000,-0.12499,1e999,-0.12500";
   EXPECT_THAT([&] { ParseLog(WithRows(rows), "inf.csv"); },
               Throws("inf.csv:10: column 'v'", "finite"));
+}
+
+// Found by fuzz/log_reader_fuzz (corpus: huge_numbers.csv): finite as written, +inf in SI.
+TEST(LogReader, RejectsAValueThatIsInfiniteOnlyAfterUnitConversion) {
+  EXPECT_THAT(
+      [] { ParseLog("# pneumo.log/1\nt[s],u[V],p_P[kPa],p_N[Pa],y[m]\n0,0,1e306,4e5,0\n", "k.csv"); },
+      Throws("k.csv:3: column 'p_P': expected a finite number, found '1e306' kPa, not finite in Pa"));
+  EXPECT_THAT(
+      [] { ParseLog("# pneumo.log/1\nt[s],u[V],p_P[Pa],p_N[MPa],y[m]\n0,0,4e5,1.8e303,0\n", "m.csv"); },
+      Throws("m.csv:3: column 'p_N'", "not finite in Pa"));
 }
 
 TEST(LogReader, RejectsNonNumber) {
