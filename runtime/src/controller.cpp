@@ -273,7 +273,7 @@ bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
   const model::Measurement& m = sample.measurement;
   last_y_m_ = m.y_m;
   last_v_m_s_ = m.v_m_s;
-  model::ReferencePoint ref = braking_ ? model::ReferencePoint{hold_y_m_, 0.0, 0.0, 0.0}
+  model::ReferencePoint ref = braking_ ? model::ReferencePoint{brake_.hold_y_m, 0.0, 0.0, 0.0}
                                        : run_trajectory_.At(t_s);
   model::LawOutput out = braking_ ? BrakeOutput(m) : law_.Step(m, ref);
   Trip found = supervisor_.Check(m, gap, late, out.u_V);
@@ -302,7 +302,7 @@ bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
     stop_time_s_ = t_s;
     if (options_.brake.enabled && BrakesAfter(found.reason)) {
       StartBrake(m.y_m);
-      ref = {hold_y_m_, 0.0, 0.0, 0.0};
+      ref = {brake_.hold_y_m, 0.0, 0.0, 0.0};
       out = BrakeOutput(m);
     } else {
       stop = true;
@@ -363,12 +363,10 @@ model::LawOutput Controller::BrakeOutput(const model::Measurement& m) const noex
 void Controller::StartBrake(double y_m) noexcept {
   braking_ = true;
   rest_count_ = 0;
-  hold_y_m_ = y_m;
   brake_ = {};
   brake_.hold_y_m = y_m;
   brake_max_samples_ = static_cast<std::size_t>(
       std::ceil(options_.brake.max_time_s / gains_.controller.sample_time_s - 1e-9));
-  law_.Reset();
 }
 
 bool Controller::BrakeDone(const model::Measurement& m, double t_s) noexcept {

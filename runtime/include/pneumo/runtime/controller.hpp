@@ -11,8 +11,8 @@
 //
 // A trip that leaves the sensors the law needs (v and the pressures) trustworthy — a frozen
 // position, the position or velocity limit, Ctrl-C, a logger overrun — is answered by braking
-// first: the same law holds the carriage where it was when the trip came (s = v there), until
-// it is at rest or brake.max_time_s passed, and only then the stop (valves to null) is sent.
+// first: a force loop with a velocity loop around it (BrakeOptions) brings the carriage to rest,
+// or brake.max_time_s passes, and only then the stop (valves to null) is sent.
 // With the valves at null alone, a carriage at 0.6 m/s coasts ~0.1 m on its air springs. Any
 // other fault, or any fault during braking, sends the stop at once. See BrakesAfter().
 //
@@ -146,7 +146,7 @@ class Controller {
   // answered yet, else the one after the last command (after a timeout, a NaN, Ctrl-C).
   std::uint32_t FreshSeq() const noexcept;
   void Send(const model::BenchCommand& command) noexcept;
-  // Braking from this sample on (its law output is recomputed with the hold reference).
+  // Braking from this sample on; y_m is logged as the reference while braking.
   void StartBrake(double y_m) noexcept;
   model::LawOutput BrakeOutput(const model::Measurement& m) const noexcept;
   double DriveForce(const model::Measurement& m) const noexcept;  // S_P p_P - S_N p_N - F_ext
@@ -188,7 +188,6 @@ class Controller {
   std::size_t brake_max_samples_{};
   BrakeReport brake_;
   double last_v_m_s_{};
-  double hold_y_m_{};
   double brake_k_V_per_N_{}, brake_c_N_s_per_m_{};
 };
 
