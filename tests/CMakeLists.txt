@@ -9,6 +9,11 @@ set(PNEUMO_THREAD_TESTS_tune "TuneEvaluate.*")
 set(PNEUMO_THREAD_TESTS_synthesize "BbarBounds.*")
 set(PNEUMO_THREAD_TESTS_runtime "Controller.*:LinkSafety.*:CommandLag.*:SessionStart.*")
 
+# Each build tree's tests write under their own temporary directory, so two test runs from two
+# clones at once cannot clobber each other's files (std::filesystem::temp_directory_path reads it).
+set(PNEUMO_TEST_TMPDIR ${PROJECT_BINARY_DIR}/test-tmp)
+file(MAKE_DIRECTORY ${PNEUMO_TEST_TMPDIR})
+
 # One test executable per stage folder: tests/<stage>/*_test.cpp -> pneumo_<stage>_tests.
 function(pneumo_add_tests stage)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*.cpp)
@@ -26,13 +31,16 @@ function(pneumo_add_tests stage)
     PNEUMO_BINARY_DIR="${PROJECT_BINARY_DIR}")
   if(PNEUMO_TSAN)
     gtest_discover_tests(pneumo_${stage}_tests DISCOVERY_TIMEOUT 60
-                         TEST_FILTER "${PNEUMO_THREAD_TESTS_${stage}}" PROPERTIES LABELS threads)
+                         TEST_FILTER "${PNEUMO_THREAD_TESTS_${stage}}"
+                         PROPERTIES LABELS threads ENVIRONMENT TMPDIR=${PNEUMO_TEST_TMPDIR})
   # Real-time loopback tests keep their 4 ms deadlines only when nothing runs beside them.
   elseif(stage STREQUAL "runtime")
     gtest_discover_tests(pneumo_${stage}_tests DISCOVERY_TIMEOUT 60
-                         PROPERTIES RUN_SERIAL TRUE LABELS realtime)
+                         PROPERTIES RUN_SERIAL TRUE LABELS realtime
+                         ENVIRONMENT TMPDIR=${PNEUMO_TEST_TMPDIR})
   else()
-    gtest_discover_tests(pneumo_${stage}_tests DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(pneumo_${stage}_tests DISCOVERY_TIMEOUT 60
+                         PROPERTIES ENVIRONMENT TMPDIR=${PNEUMO_TEST_TMPDIR})
   endif()
 endfunction()
 
