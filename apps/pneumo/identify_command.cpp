@@ -129,8 +129,9 @@ int RunIdentify(const IdentifyArgs& args) {
     for (const auto& c : result.correlations)
       std::printf("  correlation %s ~ %s: %.3f\n", c.a.c_str(), c.b.c_str(), c.rho);
     const auto& b = result.box;
-    std::printf("box: mass %.3f viscous %.3f dry %.3f phi %.3f psi %.3f (relative)\n", b.mass_rel,
-                b.viscous_rel, b.dry_friction_rel, b.phi_rel, b.psi_rel);
+    std::printf("box: mass %.3f viscous %.3f dry %.3f phi %.3f psi %.3f (relative), phi %.3g g/s "
+                "(absolute), friction rate %.4g N/s\n", b.mass_rel, b.viscous_rel, b.dry_friction_rel,
+                b.phi_rel, b.psi_rel, 1e3 * b.phi_abs_kg_per_s, b.dry_friction_rate_N_per_s);
     if (result.ok()) std::printf("wrote %s%s%s\n", args.output.c_str(),
                                  args.box_out.empty() ? "" : " and ", args.box_out.c_str());
     for (const auto& p : plots) std::printf("plot %s\n", p.c_str());

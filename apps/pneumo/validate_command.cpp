@@ -242,6 +242,8 @@ int RunValidate(const ValidateArgs& args) {
               box_source.c_str(), Percent(b.mass_rel).c_str(), Percent(b.viscous_rel).c_str(),
               Percent(b.dry_friction_rel).c_str(), Percent(b.phi_rel).c_str(), Percent(b.psi_rel).c_str(),
               gains.model.mechanics.mass_kg * (1 - b.mass_rel), gains.model.mechanics.mass_kg * (1 + b.mass_rel));
+  if (b.phi_abs_kg_per_s > 0)
+    std::printf("box: phi also ± %.3g g/s absolute per chamber\n", 1e3 * b.phi_abs_kg_per_s);
   std::printf("trajectory: %s, %zu segments, %.3g s\n", TrajectorySource(args, blocks).c_str(),
               r.scenario.trajectory.segments().size(), r.scenario.trajectory.duration_s());
   PrintSummary(r, spec);

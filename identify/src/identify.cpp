@@ -14,6 +14,7 @@
 #include "pneumo/model/errors.hpp"
 #include "signals.hpp"
 #include "simulate.hpp"
+#include "friction_rate.hpp"
 #include "uncertainty.hpp"
 
 namespace pneumo::identify {
@@ -321,6 +322,10 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
                                  result.parameters[ib].std_dev, result.parameters[ib + 1].std_dev,
                                  ee, u_max);
   result.breakaway_ratio = detail::BreakawayRatio(result.model, prepared, masses);
+  result.friction_rate = detail::DeriveFrictionRate(
+      result.model, prepared, masses, result.breakaway_ratio * result.model.mechanics.dry_friction_N);
+  if (result.friction_rate.samples > 0)
+    result.box.dry_friction_rate_N_per_s = result.friction_rate.rate_N_per_s;
 
   // 5. Status.
   std::ostringstream msg;

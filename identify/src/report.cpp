@@ -33,6 +33,13 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
       "forward sensitivities), "
       "continuity residuals, per-sample Huber loss, bounds and flow-shape penalties";
   fit["flow_degree"] = r.flow_degree;
+  if (r.friction_rate.samples > 0)
+    fit["friction_rate"] = {{"rate_N_per_s", r.friction_rate.rate_N_per_s},
+                            {"coulomb_N", r.friction_rate.coulomb_N},
+                            {"stribeck_drop_N", r.friction_rate.stribeck_drop_N},
+                            {"stribeck_velocity_m_s", r.friction_rate.stribeck_velocity_m_s},
+                            {"acceleration_m_s2", r.friction_rate.acceleration_m_s2},
+                            {"sliding_samples", r.friction_rate.samples}};
   if (!r.dead_volumes_note.empty())
     fit["dead_volumes"] = {{"estimated", r.dead_volumes_estimated}, {"note", r.dead_volumes_note}};
   fit["degree_criterion"] =

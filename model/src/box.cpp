@@ -21,6 +21,16 @@ void Scale(std::vector<double>* coefficients, double factor) {
   for (double& c : *coefficients) c *= factor;
 }
 
+bool WithinAbsolute(double offset, double bound, double fraction) {
+  return std::isfinite(offset) && std::abs(offset) <= bound * fraction * (1.0 + kSlack);
+}
+
+void AddConstant(std::vector<double>* coefficients, double offset) {
+  if (offset == 0.0) return;
+  if (coefficients->empty()) coefficients->push_back(0.0);
+  (*coefficients)[0] += offset;
+}
+
 }  // namespace
 
 bool Contains(const UncertaintyBox& box, const Perturbation& p, double fraction) {
@@ -32,7 +42,9 @@ bool Contains(const UncertaintyBox& box, const Perturbation& p, double fraction)
          WithinRelative(p.phi_P, box.phi_rel, fraction) &&
          WithinRelative(p.phi_N, box.phi_rel, fraction) &&
          WithinRelative(p.psi_P, box.psi_rel, fraction) &&
-         WithinRelative(p.psi_N, box.psi_rel, fraction);
+         WithinRelative(p.psi_N, box.psi_rel, fraction) &&
+         WithinAbsolute(p.phi_P_offset_kg_per_s, box.phi_abs_kg_per_s, fraction) &&
+         WithinAbsolute(p.phi_N_offset_kg_per_s, box.phi_abs_kg_per_s, fraction);
 }
 
 Model Perturbed(const Model& nominal, const Perturbation& p) {
@@ -43,6 +55,9 @@ Model Perturbed(const Model& nominal, const Perturbation& p) {
   // A constant factor on every coefficient scales the whole polynomial: phi_true = factor * phi.
   Scale(&m.flow.P.phi_kg_per_s, p.phi_P);
   Scale(&m.flow.N.phi_kg_per_s, p.phi_N);
+  // Coefficient 0 is phi at p = 0: adding there shifts the whole curve by the offset.
+  AddConstant(&m.flow.P.phi_kg_per_s, p.phi_P_offset_kg_per_s);
+  AddConstant(&m.flow.N.phi_kg_per_s, p.phi_N_offset_kg_per_s);
   Scale(&m.flow.P.psi_pos_kg_per_s_V, p.psi_P);
   Scale(&m.flow.P.psi_neg_kg_per_s_V, p.psi_P);
   Scale(&m.flow.N.psi_pos_kg_per_s_V, p.psi_N);

@@ -21,23 +21,26 @@ UncertaintyBox BoxFromJson(const nlohmann::json& j,
   // Friction levels are at most limits::kMaxForceN; reaching it within a millisecond is the
   // fastest change that means anything at a sample time of 0.1 ms or more.
   (void)root.Within("dry_friction_rate_N_per_s", 0.0, 1e3 * limits::kMaxForceN, "at most 1 MN per ms");
-  // formats.md: readers that predate phi_abs_kg_per_s refuse a box that has it non-zero.
-  if (root.Has("phi_abs_kg_per_s") && root.Number("phi_abs_kg_per_s") != 0.0) {
-    root.Fail("phi_abs_kg_per_s",
-              "an absolute bound on the leakage flow is not supported by this reader (formats.md: "
-              "refused rather than ignored); only 0 is accepted");
+  // Optional (formats.md, default 0): an absolute bound on the leakage flow, per chamber.
+  if (root.Has("phi_abs_kg_per_s")) {
+    box.phi_abs_kg_per_s = root.Within("phi_abs_kg_per_s", 0.0, limits::kMaxFlowKgPerS,
+                                       "at most 1 kg/s, 120 times the paper valve's full flow");
   }
   return box;
 }
 
 nlohmann::json ToJson(const UncertaintyBox& box) {
-  return {{"schema", "pneumo.box/1"},
+  nlohmann::json j = {{"schema", "pneumo.box/1"},
           {"viscous_rel", box.viscous_rel},
           {"dry_friction_rel", box.dry_friction_rel},
           {"phi_rel", box.phi_rel},
           {"psi_rel", box.psi_rel},
           {"mass_rel", box.mass_rel},
           {"dry_friction_rate_N_per_s", box.dry_friction_rate_N_per_s}};
+  // Written only when it bounds something: a box without it stays readable by the readers that
+  // predate the key (formats.md: they refuse it non-zero).
+  if (box.phi_abs_kg_per_s != 0.0) j["phi_abs_kg_per_s"] = box.phi_abs_kg_per_s;
+  return j;
 }
 
 }  // namespace pneumo::model

@@ -44,7 +44,8 @@ double ValveMassFlow(const ValveParams& valve,
   const double c_supply = c_max * std::max(opening, 0.0) + c_leak;
   const double c_exhaust = c_max * std::max(-opening, 0.0) + c_leak;
   return RestrictionMassFlow(valve, c_supply, supply_pressure_Pa, p_Pa, temperature_K) -
-         RestrictionMassFlow(valve, c_exhaust, p_Pa, exhaust_pressure_Pa, temperature_K);
+         RestrictionMassFlow(valve, c_exhaust, p_Pa, exhaust_pressure_Pa, temperature_K) +
+         valve.flow_offset_kg_per_s;
 }
 
 const ValveParams& ValveOf(const RigParams& params, Chamber chamber) {

@@ -218,6 +218,8 @@ CertifiedBounds ComputeBounds(const model::Model& nominal, const model::Uncertai
     w.perturbation.viscous = b / cd.b0;
     w.perturbation.phi_P = 1.0 + s * cd.r_phi * Sign(t.gP);
     w.perturbation.phi_N = 1.0 - s * cd.r_phi * Sign(t.gN);
+    w.perturbation.phi_P_offset_kg_per_s = s * cd.a_phi;
+    w.perturbation.phi_N_offset_kg_per_s = -s * cd.a_phi;
     w.friction_N = -s * Sign(lambda - b * mu) * cd.friction_max;
     w.friction_rate_N_per_s = -s * cd.rate;
     ChoosePsi(cd, t, -s * Sign(t.A0), &w);
@@ -290,6 +292,8 @@ nlohmann::json ToJson(const Witness& w, const model::Model& nominal) {
           {"viscous_N_s_per_m", m.viscous_N_s_per_m * w.perturbation.viscous},
           {"phi_P_factor", w.perturbation.phi_P},
           {"phi_N_factor", w.perturbation.phi_N},
+          {"phi_P_offset_kg_per_s", w.perturbation.phi_P_offset_kg_per_s},
+          {"phi_N_offset_kg_per_s", w.perturbation.phi_N_offset_kg_per_s},
           {"psi_P_factor", w.perturbation.psi_P},
           {"psi_N_factor", w.perturbation.psi_N},
           {"dry_friction_N", w.friction_N},

@@ -41,7 +41,8 @@ nlohmann::json ToJson(const Certificate& c, const model::Model& nominal) {
       {"assumptions",
        "box_fraction scales every entry of the box; |F_f| <= (1 + box_fraction * "
        "dry_friction_rel) dry_friction_N; |dF_f/dt| <= box_fraction * dry_friction_rate_N_per_s; "
-       "phi, psi uncertain pointwise and per chamber; both signs of u; interval arithmetic "
+       "phi, psi uncertain pointwise and per chamber, |phi_true - phi| <= box_fraction * "
+       "(phi_rel |phi| + phi_abs_kg_per_s); both signs of u; interval arithmetic "
        "rounded outwards by one ulp per operation"}};
   return j;
 }

@@ -11,8 +11,10 @@
 // E = (eP a + eN c) / (a + c), a = S_P psi_P / V_P, c = S_N psi_N / V_N (the psi of the sign of u).
 // The nominal pneumatic terms cancel exactly between A and (B/B0) A0. Hence
 //
-//   sup |A_bar| = |Core| + mu r_phi (|gP| + |gN|) + |lambda - b mu| mu F_f,max + mu rate
+//   sup |A_bar| = |Core| + mu r_phi (|gP| + |gN|) + mu a_phi k r T (S_P / V_P + S_N / V_N)
+//                 + |lambda - b mu| mu F_f,max + mu rate
 //                 + nu r_psi q |A0|,       q = (|a| + |c|) / (a + c)  (= 1 when psi > 0)
+// (a_phi: the box's absolute leakage bound phi_abs_kg_per_s, which shifts gX by S_X k r T a / V_X).
 //   B_bar       = nu (1 + E) in nu [1 - r_psi q, 1 + r_psi q].
 #pragma once
 
@@ -49,7 +51,7 @@ template <typename T>
 struct Constants {
   T S_P, S_N, V_P0, V_N0, half_stroke, k, krT;
   T M0, b0, F_ext, friction_max, rate;
-  T r_phi, r_psi;
+  T r_phi, r_psi, a_phi;
   Polynomial<T> phi_P, phi_N, psi_P_pos, psi_P_neg, psi_N_pos, psi_N_neg;
 };
 
@@ -73,6 +75,7 @@ Constants<T> MakeConstants(const model::Model& m, const model::UncertaintyBox& b
   c.rate = T(fraction) * T(box.dry_friction_rate_N_per_s);
   c.r_phi = T(fraction) * T(box.phi_rel);
   c.r_psi = T(fraction) * T(box.psi_rel);
+  c.a_phi = T(fraction) * T(box.phi_abs_kg_per_s);
   c.phi_P = Polynomial<T>(m.flow.P.phi_kg_per_s, p_lo_Pa, p_hi_Pa);
   c.phi_N = Polynomial<T>(m.flow.N.phi_kg_per_s, p_lo_Pa, p_hi_Pa);
   c.psi_P_pos = Polynomial<T>(m.flow.P.psi_pos_kg_per_s_V, p_lo_Pa, p_hi_Pa);
@@ -140,6 +143,7 @@ double SupAbsAbar(const Constants<T>& c, const Vars<T>& x, const T& lambda) {
                        v * (b * b / M - c.b0 * c.b0 / c.M0)) +
                  (nu - T(1.0)) * x[kR];
   const T rest = Abs(core) + mu * c.r_phi * (Abs(t.gP) + Abs(t.gN)) +
+                 mu * c.a_phi * c.krT * (c.S_P / t.V_P + c.S_N / t.V_N) +
                  Abs(lambda - b * mu) * mu * c.friction_max + mu * c.rate;
   const double q = std::max(QUpper(t.a_pos, t.c_pos), QUpper(t.a_neg, t.c_neg));
   if (!std::isfinite(q)) return std::numeric_limits<double>::infinity();

@@ -65,6 +65,20 @@ TEST(BoxContains, ScalesTheBoxByFraction) {
   EXPECT_TRUE(Contains(box, p, /*fraction=*/0.6));
 }
 
+TEST(BoxContains, BoundsTheLeakageOffsetsByPhiAbsScaledByFraction) {
+  UncertaintyBox box;
+  Perturbation p;
+  p.phi_N_offset_kg_per_s = 2e-5;
+  EXPECT_FALSE(Contains(box, p));  // phi_abs 0: no offset at all
+  box.phi_abs_kg_per_s = 4e-5;
+  EXPECT_TRUE(Contains(box, p));
+  EXPECT_TRUE(Contains(box, p, /*fraction=*/0.5));
+  EXPECT_FALSE(Contains(box, p, /*fraction=*/0.49));
+  p.phi_N_offset_kg_per_s = 0.0;
+  p.phi_P_offset_kg_per_s = -4.01e-5;
+  EXPECT_FALSE(Contains(box, p));
+}
+
 TEST(BoxContains, RejectsNonFiniteFactorsAndNegativeFractions) {
   Perturbation p;
   p.psi_N = std::numeric_limits<double>::quiet_NaN();
@@ -79,6 +93,22 @@ TEST(BoxPerturbed, IsTheNominalModelForUnitFactors) {
   EXPECT_EQ(same.mechanics.mass_kg, nominal.mechanics.mass_kg);
   EXPECT_EQ(same.flow.P.phi_kg_per_s, nominal.flow.P.phi_kg_per_s);
   EXPECT_EQ(same.flow.N.psi_neg_kg_per_s_V, nominal.flow.N.psi_neg_kg_per_s_V);
+}
+
+TEST(BoxPerturbed, ShiftsEachLeakageCurveByItsOffsetAfterScaling) {
+  const Model nominal = FlowModel();
+  Perturbation p;
+  p.phi_P = 1.1;
+  p.phi_P_offset_kg_per_s = -3e-5;
+  p.phi_N_offset_kg_per_s = 2e-5;
+  const Model m = Perturbed(nominal, p);
+  for (double p_bar : {1.0, 3.0, 7.0}) {
+    EXPECT_NEAR(Evaluate(m.flow.P.phi_kg_per_s, p_bar),
+                1.1 * Evaluate(nominal.flow.P.phi_kg_per_s, p_bar) - 3e-5, 1e-18);
+    EXPECT_NEAR(Evaluate(m.flow.N.phi_kg_per_s, p_bar),
+                Evaluate(nominal.flow.N.phi_kg_per_s, p_bar) + 2e-5, 1e-18);
+  }
+  EXPECT_EQ(m.flow.P.psi_pos_kg_per_s_V, nominal.flow.P.psi_pos_kg_per_s_V);
 }
 
 TEST(BoxPerturbed, ScalesMechanics) {

@@ -128,12 +128,16 @@ TEST_F(HostileFiles, ANumberBeyondADoubleIsAFormatErrorWithItsLine) {
               Throws(path + ":3: the number 1e400 is out of the range of a double"));
 }
 
-TEST(HostileBox, AnAbsoluteLeakageBoundThisReaderDoesNotKnowIsRefused) {
+TEST(HostileBox, AnAbsoluteLeakageBoundIsReadAndANegativeOrAbsurdOneRefused) {
   json j = ToJson(UncertaintyBox{});
-  j["phi_abs_kg_per_s"] = 0.0;
-  EXPECT_NO_THROW(BoxFromJson(j, "b.json"));
+  j.erase("phi_abs_kg_per_s");
+  EXPECT_EQ(BoxFromJson(j, "b.json").phi_abs_kg_per_s, 0.0);  // optional, default 0
   j["phi_abs_kg_per_s"] = 1e-5;
-  EXPECT_THAT([&] { BoxFromJson(j, "b.json"); }, Throws("b.json: /phi_abs_kg_per_s", "refused rather than ignored"));
+  EXPECT_EQ(BoxFromJson(j, "b.json").phi_abs_kg_per_s, 1e-5);
+  j["phi_abs_kg_per_s"] = -1e-5;
+  EXPECT_THAT([&] { BoxFromJson(j, "b.json"); }, Throws("b.json: /phi_abs_kg_per_s", "must be in"));
+  j["phi_abs_kg_per_s"] = 5.0;
+  EXPECT_THAT([&] { BoxFromJson(j, "b.json"); }, Throws("b.json: /phi_abs_kg_per_s", "at most 1 kg/s"));
 }
 
 TEST(HostileBox, AnAbsurdFrictionRateIsRefused) {

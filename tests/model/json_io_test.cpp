@@ -350,6 +350,17 @@ TEST(BoxJson, RoundTripsBitwiseWithTheFormatsMdKeys) {
   EXPECT_TRUE(SameBits(out.dry_friction_rel, in.dry_friction_rel));
   EXPECT_TRUE(SameBits(out.psi_rel, in.psi_rel));
   EXPECT_TRUE(SameBits(out.dry_friction_rate_N_per_s, in.dry_friction_rate_N_per_s));
+  EXPECT_EQ(out.phi_abs_kg_per_s, 0.0);
+}
+
+TEST(BoxJson, WritesTheAbsoluteLeakageBoundOnlyWhenItIsNonZeroAndRoundTripsIt) {
+  UncertaintyBox in;
+  in.phi_abs_kg_per_s = 1.0 / 3.0 * 1e-4;
+  const json j = ToJson(in);
+  ASSERT_TRUE(j.contains("phi_abs_kg_per_s"));
+  EXPECT_TRUE(SameBits(BoxFromJson(json::parse(j.dump()), "box.json").phi_abs_kg_per_s,
+                       in.phi_abs_kg_per_s));
+  EXPECT_FALSE(ToJson(UncertaintyBox{}).contains("phi_abs_kg_per_s"));
 }
 
 TEST(BoxJson, ReportsMissingKeysWithTheirPath) {

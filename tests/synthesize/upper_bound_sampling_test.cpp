@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -44,9 +45,13 @@ TEST(CertifiedBounds, NeverBelowDenseRandomSampling) {
   model::UncertaintyBox half_box;
   half_box.mass_rel = 0.3;
   half_box.phi_rel = 0.1;
+  model::UncertaintyBox leaky_box;  // phi known only to about its own size: an absolute bound
+  leaky_box.phi_rel = 0.05;
+  leaky_box.phi_abs_kg_per_s = 2e-5;
   const std::vector<Case> cases = {{test::PaperModel(), {}, 1.0, 15.0},
                                    {test::PaperModel(), half_box, 0.5, 5.0},
-                                   {BigCylinder(), {}, 1.0, 10.0}};
+                                   {BigCylinder(), {}, 1.0, 10.0},
+                                   {test::PaperModel(), leaky_box, 0.8, 15.0}};
   std::mt19937_64 rng(20240611);
   for (const Case& c : cases) {
     const Domain domain = PaperDomain(c.nominal, model::PaperTrajectory(c.nominal.geometry.stroke_m));
@@ -72,6 +77,8 @@ TEST(CertifiedBounds, NeverBelowDenseRandomSampling) {
       w.perturbation.viscous = 1 + Symmetric(&rng, r * c.box.viscous_rel);
       w.perturbation.phi_P = 1 + Symmetric(&rng, r * c.box.phi_rel);
       w.perturbation.phi_N = 1 + Symmetric(&rng, r * c.box.phi_rel);
+      w.perturbation.phi_P_offset_kg_per_s = Symmetric(&rng, r * c.box.phi_abs_kg_per_s);
+      w.perturbation.phi_N_offset_kg_per_s = Symmetric(&rng, r * c.box.phi_abs_kg_per_s);
       w.perturbation.psi_P = 1 + Symmetric(&rng, r * c.box.psi_rel);
       w.perturbation.psi_N = 1 + Symmetric(&rng, r * c.box.psi_rel);
       w.friction_N = Symmetric(&rng, (1 + r * c.box.dry_friction_rel) * c.nominal.mechanics.dry_friction_N);
@@ -89,6 +96,51 @@ TEST(CertifiedBounds, NeverBelowDenseRandomSampling) {
     // The global search reaches at least what random sampling does (its witness is real).
     EXPECT_GE(b.C.lower, 0.99 * max_abar);
   }
+}
+
+// An absolute leakage bound a adds g = a k r T / M (S_P / V_P + S_N / V_N) to sup |A_bar| at each
+// state (quantities.hpp): so C with a lies within [C0 + min g, C0 + max g] over the domain, with
+// min g at the heaviest mass and the largest volumes, max g at the lightest and the smallest.
+TEST(CertifiedBounds, AnAbsoluteLeakageBoundRaisesCByWhatItAddsToTheDrift) {
+  const model::Model m = test::PaperModel();
+  const Domain domain = PaperDomain(m, model::PaperTrajectory(m.geometry.stroke_m));
+  const DomainBox& d = domain.front();
+  const double lambda = 15.0, fraction = 0.8, a = 2e-5;
+  model::UncertaintyBox box;
+  const CertifiedBounds without = ComputeBounds(m, box, fraction, domain, lambda);
+  box.phi_abs_kg_per_s = a;
+  const CertifiedBounds with = ComputeBounds(m, box, fraction, domain, lambda);
+  const auto& g = m.geometry;
+  const double krT = m.gas.polytropic_k * m.gas.r_J_per_kg_K * m.gas.temperature_K;
+  const auto volumes = [&](double y) {
+    return std::pair{g.dead_volume_P_m3 + g.area_P_m2 * (0.5 * g.stroke_m + y),
+                     g.dead_volume_N_m3 + g.area_N_m2 * (0.5 * g.stroke_m - y)};
+  };
+  const double M_hi = m.mechanics.mass_kg * (1 + fraction * box.mass_rel);
+  const double M_lo = m.mechanics.mass_kg * (1 - fraction * box.mass_rel);
+  double g_min = 1e300, g_max = 0.0;
+  for (double y : {d.y_m.lo, d.y_m.hi}) {  // S_P / V_P + S_N / V_N is convex in y: ends bound it
+    const auto [VP, VN] = volumes(y);
+    const double s = g.area_P_m2 / VP + g.area_N_m2 / VN;
+    g_max = std::max(g_max, fraction * a * krT / M_lo * s);
+  }
+  {  // its minimum over y: at the stationary point, or an end
+    double lo = 1e300;
+    for (int i = 0; i <= 2000; ++i) {
+      const double y = d.y_m.lo + (d.y_m.hi - d.y_m.lo) * i / 2000.0;
+      const auto [VP, VN] = volumes(y);
+      lo = std::min(lo, g.area_P_m2 / VP + g.area_N_m2 / VN);
+    }
+    g_min = fraction * a * krT / M_hi * lo;
+  }
+  ASSERT_GT(g_min, 0.0);
+  EXPECT_GE(with.C.upper, without.C.lower + 0.999 * g_min);
+  EXPECT_LE(with.C.lower, without.C.upper + 1.001 * g_max);
+  // The witness of the lower side realizes the offsets at the bound, of opposite signs in P and N.
+  EXPECT_DOUBLE_EQ(std::abs(with.C.witness.perturbation.phi_P_offset_kg_per_s), fraction * a);
+  EXPECT_DOUBLE_EQ(with.C.witness.perturbation.phi_N_offset_kg_per_s,
+                   -with.C.witness.perturbation.phi_P_offset_kg_per_s);
+  EXPECT_GT(with.C.lower, without.C.lower);
 }
 
 }  // namespace

@@ -64,6 +64,37 @@ TEST(SamplePlan, ASampleDependsOnlyOnSeedAndIndex) {
   EXPECT_NE(ToFactors(a.At(140).perturbation), ToFactors(c.At(140).perturbation));
 }
 
+// formats.md's phi_abs_kg_per_s rides on the phi coordinates: a corner's leakage offsets are
+// +-a with the phi factors' signs, every sample stays inside the box, and a = 0 plans as before.
+TEST(SamplePlan, TheAbsoluteLeakageBoundShiftsPhiWithItsFactorAndOnlyWhenNonZero) {
+  model::UncertaintyBox box;
+  const SamplePlan plain(box, {.random_runs = 50, .seed = 5});
+  box.phi_abs_kg_per_s = 3e-5;
+  const SamplePlan leaky(box, {.random_runs = 50, .seed = 5});
+  ASSERT_EQ(plain.size(), leaky.size());
+  for (std::size_t i = 0; i < leaky.size(); ++i) {
+    const Sample a = plain.At(i), b = leaky.At(i);
+    EXPECT_EQ(a.perturbation.phi_P_offset_kg_per_s, 0.0);
+    EXPECT_EQ(ToFactors(a.perturbation), ToFactors(b.perturbation)) << i;
+    EXPECT_EQ(a.sensor_seed, b.sensor_seed);
+    EXPECT_TRUE(model::Contains(box, b.perturbation)) << i;
+    // offset / a = (factor - 1) / r: one unit coordinate drives both
+    EXPECT_NEAR(b.perturbation.phi_P_offset_kg_per_s / 3e-5, (b.perturbation.phi_P - 1.0) / box.phi_rel, 1e-12);
+    EXPECT_NEAR(b.perturbation.phi_N_offset_kg_per_s / 3e-5, (b.perturbation.phi_N - 1.0) / box.phi_rel, 1e-12);
+  }
+  const Sample corner = leaky.At(1 + (1u << kPhiP));  // phi_P high, every other factor low
+  EXPECT_DOUBLE_EQ(corner.perturbation.phi_P_offset_kg_per_s, 3e-5);
+  EXPECT_DOUBLE_EQ(corner.perturbation.phi_N_offset_kg_per_s, -3e-5);
+  // A box of the absolute bound alone: the offsets carry the coordinates, and back.
+  box.phi_rel = 0.0;
+  const Factors z = {0.1, -0.2, 0.3, 0.5, -0.75, 0.0, 1.0};
+  const model::Perturbation p = FromUnit(box, z);
+  EXPECT_EQ(p.phi_P, 1.0);
+  EXPECT_DOUBLE_EQ(p.phi_N_offset_kg_per_s, -0.75 * 3e-5);
+  EXPECT_NEAR(ToUnit(box, p)[kPhiP], 0.5, 1e-12);
+  EXPECT_NEAR(ToUnit(box, p)[kPhiN], -0.75, 1e-12);
+}
+
 TEST(SamplePlan, ParsesMethodNames) {
   EXPECT_EQ(ParseSamplingMethod("lhs"), SamplingMethod::kLatinHypercube);
   EXPECT_EQ(ParseSamplingMethod("uniform"), SamplingMethod::kUniform);

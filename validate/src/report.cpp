@@ -116,6 +116,8 @@ std::string FactorsText(const model::Perturbation& p) {
   std::string s;
   for (std::size_t d = 0; d < kFactorCount; ++d)
     s += F("%s%s %.3f", d ? ", " : "", FactorNames()[d], f[d]);
+  if (p.phi_P_offset_kg_per_s != 0.0 || p.phi_N_offset_kg_per_s != 0.0)
+    s += F(", phi offsets %+.3g / %+.3g g/s", 1e3 * p.phi_P_offset_kg_per_s, 1e3 * p.phi_N_offset_kg_per_s);
   return s;
 }
 
@@ -308,6 +310,7 @@ ReportOutcome WriteReport(const std::string& dir, const ValidationResult& r, con
   md << "| box | " << F("mass ±%.3g %%, viscous ±%.3g %%, dry friction ±%.3g %%, phi ±%.3g %%, psi ±%.3g %%",
                         100 * sc.box.mass_rel, 100 * sc.box.viscous_rel, 100 * sc.box.dry_friction_rel,
                         100 * sc.box.phi_rel, 100 * sc.box.psi_rel)
+     << (sc.box.phi_abs_kg_per_s > 0 ? F(", phi ± %.3g g/s absolute", 1e3 * sc.box.phi_abs_kg_per_s) : "")
      << " (" << options.box_source << ") |\n";
   md << "| true mass | " << F("%.4g - %.4g kg", TrueMass_kg(sc, FromUnit(sc.box, Factors{-1, 0, 0, 0, 0, 0, 0})),
                               TrueMass_kg(sc, FromUnit(sc.box, Factors{1, 0, 0, 0, 0, 0, 0})))

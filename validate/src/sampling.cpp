@@ -40,7 +40,10 @@ model::Perturbation FromUnit(const model::UncertaintyBox& box, const Factors& z)
   const Factors r = HalfWidths(box);
   Factors f{};
   for (std::size_t d = 0; d < kFactorCount; ++d) f[d] = 1.0 + r[d] * std::clamp(z[d], -1.0, 1.0);
-  return FromFactors(f);
+  model::Perturbation p = FromFactors(f);
+  p.phi_P_offset_kg_per_s = box.phi_abs_kg_per_s * std::clamp(z[kPhiP], -1.0, 1.0);
+  p.phi_N_offset_kg_per_s = box.phi_abs_kg_per_s * std::clamp(z[kPhiN], -1.0, 1.0);
+  return p;
 }
 
 Factors ToUnit(const model::UncertaintyBox& box, const model::Perturbation& p) {
@@ -49,6 +52,10 @@ Factors ToUnit(const model::UncertaintyBox& box, const model::Perturbation& p) {
   // Clamped: a corner's (1 + r - 1) / r may round to just above 1.
   for (std::size_t d = 0; d < kFactorCount; ++d)
     z[d] = r[d] > 0.0 ? std::clamp((f[d] - 1.0) / r[d], -1.0, 1.0) : 0.0;
+  // A box with only an absolute leakage bound: the offsets carry the phi coordinates.
+  const double a = box.phi_abs_kg_per_s;
+  if (r[kPhiP] == 0.0 && a > 0.0) z[kPhiP] = std::clamp(p.phi_P_offset_kg_per_s / a, -1.0, 1.0);
+  if (r[kPhiN] == 0.0 && a > 0.0) z[kPhiN] = std::clamp(p.phi_N_offset_kg_per_s / a, -1.0, 1.0);
   return z;
 }
 

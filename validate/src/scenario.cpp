@@ -16,6 +16,7 @@ model::UncertaintyBox ScaledBox(const model::UncertaintyBox& box, double fractio
   b.psi_rel *= fraction;
   b.mass_rel *= fraction;
   b.dry_friction_rate_N_per_s *= fraction;
+  b.phi_abs_kg_per_s *= fraction;
   return b;
 }
 
@@ -30,6 +31,8 @@ rig::RigParams ScaledRig(const rig::RigParams& rig, double nominal_mass_kg,
   r.valve_N.sonic_conductance_max_m3_per_s_Pa *= p.psi_N;
   r.valve_P.leakage_fraction *= p.phi_P / p.psi_P;
   r.valve_N.leakage_fraction *= p.phi_N / p.psi_N;
+  r.valve_P.flow_offset_kg_per_s += p.phi_P_offset_kg_per_s;
+  r.valve_N.flow_offset_kg_per_s += p.phi_N_offset_kg_per_s;
   return r;
 }
 

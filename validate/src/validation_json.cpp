@@ -17,6 +17,11 @@ json FactorsJson(const model::Perturbation& p) {
   json j = json::object();
   const Factors f = ToFactors(p);
   for (std::size_t d = 0; d < kFactorCount; ++d) j[FactorNames()[d]] = f[d];
+  // Only under a box with phi_abs_kg_per_s > 0: files of boxes without it stay as they were.
+  if (p.phi_P_offset_kg_per_s != 0.0 || p.phi_N_offset_kg_per_s != 0.0) {
+    j["phi_P_offset_kg_per_s"] = p.phi_P_offset_kg_per_s;
+    j["phi_N_offset_kg_per_s"] = p.phi_N_offset_kg_per_s;
+  }
   return j;
 }
 

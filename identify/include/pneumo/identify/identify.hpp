@@ -163,6 +163,15 @@ struct IdentifyResult {
   // (sd 41 % / 63 %)".
   bool dead_volumes_estimated{false};
   std::string dead_volumes_note;
+  // The box's dry_friction_rate_N_per_s from the logs: a Stribeck curve F_c + dF exp(-(v/v_s)^2)
+  // fitted to the sliding friction they show; the rate is its steepest slope dF sqrt(2/e) / v_s
+  // times the 99 % |a| where it bends (dF: the fit's upper 2-sd end, at least the breakaway's
+  // excess over F_c). samples 0: not derived.
+  struct FrictionRate {
+    double rate_N_per_s{}, coulomb_N{}, stribeck_drop_N{}, stribeck_velocity_m_s{},
+        acceleration_m_s2{};
+    std::size_t samples{};
+  } friction_rate;
   int flow_degree{};
   std::vector<double> degree_cv_rms;  // index d - 1 for degree d: CV simulated-pressure RMS [Pa]
   std::vector<LogFit> logs;

@@ -31,6 +31,9 @@ struct ValveParams {
   double u_max_V{10.0};                              // input (and spool) saturation
   double reference_density_kg_m3{1.185};             // rho_0 of ISO 6358
   double reference_temperature_K{293.15};            // T_0 of ISO 6358
+  // A constant mass flow added into the chamber at every opening: how validation plays a box's
+  // absolute leakage bound (phi_abs_kg_per_s) on the rig. Not part of pneumo.rig/1 files.
+  double flow_offset_kg_per_s{0.0};
 };
 
 // Sliding: F = (Fc + (Fs - Fc) exp(-(v / vs)^2)) sgn v + b v. Stuck while |drive| <= Fs.

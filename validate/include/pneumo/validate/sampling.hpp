@@ -1,7 +1,10 @@
 // Which plants a Monte Carlo run meets: points of the uncertainty box, each with its own seed.
 //
 // The box has 7 factors (model::Perturbation): mass, viscous, dry friction, phi_P, phi_N, psi_P,
-// psi_N, each in [1 - r, 1 + r] for its relative bound r. A plan is, by sample index:
+// psi_N, each in [1 - r, 1 + r] for its relative bound r. The box's absolute leakage bound a
+// (phi_abs_kg_per_s) rides on the phi coordinates: at unit coordinate z a chamber's leakage is
+// (1 + r z) phi + a z, so the corners reach r |phi| + a where phi > 0 and a box with a = 0 plans
+// exactly as before. A plan is, by sample index:
 //   0                  the nominal plant (every factor 1),
 //   1 ... 128          the 2^7 corners (bit d of index - 1 set: factor d at 1 + r, else 1 - r),
 //   129 ...            `random_runs` points drawn uniformly or by Latin hypercube.
@@ -24,6 +27,7 @@ namespace pneumo::validate {
 inline constexpr std::size_t kFactorCount = 7;
 inline constexpr std::size_t kCornerCount = std::size_t{1} << kFactorCount;
 using Factors = std::array<double, kFactorCount>;
+inline constexpr std::size_t kPhiP = 3, kPhiN = 4;  // the phi factors' places in Factors
 
 // Names of the factors, in the order of Factors: "mass", "viscous", "dry_friction", "phi_P",
 // "phi_N", "psi_P", "psi_N".
@@ -33,7 +37,8 @@ const std::array<const char*, kFactorCount>& FactorNames();
 Factors HalfWidths(const model::UncertaintyBox& box);
 Factors ToFactors(const model::Perturbation& p);
 model::Perturbation FromFactors(const Factors& f);
-// Coordinates in [-1, 1]^7 (factor = 1 + r z) and back; a factor with r = 0 maps to z = 0.
+// Coordinates in [-1, 1]^7 (factor = 1 + r z, leakage offset a z) and back; a factor with r = 0
+// maps to z = 0 (the phi ones to their offset / a when a > 0).
 model::Perturbation FromUnit(const model::UncertaintyBox& box, const Factors& z);
 Factors ToUnit(const model::UncertaintyBox& box, const model::Perturbation& p);
 
