@@ -9,8 +9,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(PNEUMO_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(PNEUMO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# As a subproject (add_subdirectory), only the libraries and programs by default.
+option(PNEUMO_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(PNEUMO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(PNEUMO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PNEUMO_TSAN "Build with ThreadSanitizer (tests of the threaded code: ctest -L threads)" OFF)
 option(PNEUMO_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
@@ -56,6 +57,7 @@ find_package(Threads REQUIRED)
 add_compile_definitions(PNEUMO_VERSION="${PROJECT_VERSION}")
 
 # Stages: apps -> stages -> model, no cycles. A stage folder joins the build once it has sources.
+include(cmake/pneumo_library.cmake)
 add_subdirectory(model)
 add_subdirectory(rig)
 foreach(stage identify synthesize runtime)
@@ -67,6 +69,24 @@ endforeach()
 add_subdirectory(validate)
 add_subdirectory(tune)
 add_subdirectory(apps)
+
+# The package: find_package(pneumo [COMPONENTS ...]) on the installed tree (README, "Use as a
+# library"); tests/consumer builds a project against it.
+include(CMakePackageConfigHelpers)
+get_property(PNEUMO_EXPORTED_COMPONENTS GLOBAL PROPERTY PNEUMO_EXPORTED_COMPONENTS)
+pneumo_package_dependencies()
+set(PNEUMO_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/pneumo/data)
+configure_package_config_file(cmake/pneumoConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/pneumoConfig.cmake
+  INSTALL_DESTINATION ${PNEUMO_INSTALL_CMAKEDIR}
+  PATH_VARS PNEUMO_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/pneumoConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/pneumoConfig.cmake ${PROJECT_BINARY_DIR}/pneumoConfigVersion.cmake
+  DESTINATION ${PNEUMO_INSTALL_CMAKEDIR})
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The sample data (models, gains, logs, trajectories) the README's examples use.
+install(DIRECTORY data/ DESTINATION ${PNEUMO_INSTALL_DATADIR} PATTERN regenerate.sh EXCLUDE)
 
 if(PNEUMO_BUILD_TESTS)
   enable_testing()

@@ -1,5 +1,5 @@
 file(GLOB PNEUMO_RIG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(pneumo_rig ${PNEUMO_RIG_SOURCES})
 add_library(pneumo::rig ALIAS pneumo_rig)
-target_include_directories(pneumo_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pneumo_rig PUBLIC pneumo::model)
+target_link_libraries(pneumo_rig PUBLIC pneumo::model PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
+pneumo_export_library(rig)

@@ -1,5 +1,5 @@
 file(GLOB PNEUMO_RUNTIME_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(pneumo_runtime ${PNEUMO_RUNTIME_SOURCES})
 add_library(pneumo::runtime ALIAS pneumo_runtime)
-target_include_directories(pneumo_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pneumo_runtime PUBLIC pneumo::model PRIVATE Threads::Threads)
+pneumo_export_library(runtime)

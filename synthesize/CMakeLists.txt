@@ -5,6 +5,6 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 file(GLOB PNEUMO_SYNTHESIZE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(pneumo_synthesize ${PNEUMO_SYNTHESIZE_SOURCES})
 add_library(pneumo::synthesize ALIAS pneumo_synthesize)
-target_include_directories(pneumo_synthesize PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pneumo_synthesize PUBLIC pneumo::model
-  PRIVATE NLopt::nlopt Boost::headers PkgConfig::IPOPT Threads::Threads)
+  PRIVATE NLopt::nlopt $<BUILD_INTERFACE:Boost::headers> PkgConfig::IPOPT Threads::Threads)
+pneumo_export_library(synthesize)

@@ -97,3 +97,29 @@ if(PNEUMO_SANITIZE)
   set_tests_properties(Sanitizer.FloatCastOverflowIsReported PROPERTIES
     PASS_REGULAR_EXPRESSION "outside the range of representable values")
 endif()
+
+# The package (cmake/pneumoConfig.cmake.in): the build tree installed into a staging prefix, then
+# tests/consumer built and run against it (model + runtime where no solver can be found; with
+# identify, validate and tune) and through add_subdirectory. Label `package`; after a build of
+# every target (cmake --install needs them all). Not in the sanitizer builds, whose libraries a
+# plain consumer cannot link.
+if(NOT PNEUMO_SANITIZE AND NOT PNEUMO_TSAN AND NOT PNEUMO_FUZZ)
+  set(PNEUMO_CONSUMER_WORK_DIR ${PNEUMO_TEST_TMPDIR}/consumer)
+  foreach(step install model-runtime solvers add-subdirectory)
+    add_test(NAME Package.${step} COMMAND ${CMAKE_COMMAND}
+      -DSTEP=${step} -DPNEUMO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DPNEUMO_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DWORK_DIR=${PNEUMO_CONSUMER_WORK_DIR} -DVERSION=${PROJECT_VERSION}
+      -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -DCXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+      -DMODEL_LIBRARY=$<TARGET_FILE_NAME:pneumo_model>
+      -DBINDIR=${CMAKE_INSTALL_BINDIR} -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR}
+      -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DDATADIR=${CMAKE_INSTALL_DATADIR}
+      -DDOCDIR=${CMAKE_INSTALL_DOCDIR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+    set_tests_properties(Package.${step} PROPERTIES LABELS package TIMEOUT 600)
+  endforeach()
+  set_tests_properties(Package.install PROPERTIES FIXTURES_SETUP pneumo_installed)
+  set_tests_properties(Package.model-runtime Package.solvers PROPERTIES
+    FIXTURES_REQUIRED pneumo_installed)
+endif()
