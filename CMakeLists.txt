@@ -82,7 +82,8 @@ configure_package_config_file(cmake/pneumoConfig.cmake.in
   PATH_VARS PNEUMO_INSTALL_DATADIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/pneumoConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
-install(FILES ${PROJECT_BINARY_DIR}/pneumoConfig.cmake ${PROJECT_BINARY_DIR}/pneumoConfigVersion.cmake
+install(FILES ${PROJECT_BINARY_DIR}/pneumoConfig.cmake
+  ${PROJECT_BINARY_DIR}/pneumoConfigVersion.cmake
   DESTINATION ${PNEUMO_INSTALL_CMAKEDIR})
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # The sample data (models, gains, logs, trajectories) the README's examples use.

@@ -1,4 +1,5 @@
-# The install and export rules every stage library shares (the package: cmake/pneumoConfig.cmake.in).
+# The install and export rules every stage library shares (the package config:
+# cmake/pneumoConfig.cmake.in).
 #
 # Each library is a component pneumo::STAGE with its own export file, so that a consumer loads
 # and finds the dependencies of only the components it asks for. The libraries are static (the

@@ -10,8 +10,8 @@
 #                  source compiles (C++20 and the include folders from the targets)
 # cmake -DSTEP=... -DPNEUMO_SOURCE_DIR=... -DPNEUMO_BINARY_DIR=... -DWORK_DIR=... -DVERSION=...
 #   -DGENERATOR=... -DCXX_COMPILER=... [-DCXX_LAUNCHER=...] -DBUILD_TYPE=...
-#   -DMODEL_LIBRARY=libpneumo_model.a -DBINDIR=... -DINCLUDEDIR=... -DLIBDIR=... -DDATADIR=... -DDOCDIR=... -P this file
-# (the last five: the build's CMAKE_INSTALL_*DIR, relative to the prefix)
+#   -DMODEL_LIBRARY=libpneumo_model.a -DBINDIR=... -DINCLUDEDIR=... -DLIBDIR=... -DDATADIR=...
+#   -DDOCDIR=... -P this file   (the last five: the build's CMAKE_INSTALL_*DIR, prefix-relative)
 cmake_minimum_required(VERSION 3.25)
 
 set(prefix ${WORK_DIR}/prefix)
