@@ -7,17 +7,21 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "threads.hpp"
 #include "verdicts.hpp"
 #include "pneumo/model/binding.hpp"
 #include "pneumo/model/certificate_block.hpp"
 #include "pneumo/model/json_io.hpp"
+#include "pneumo/model/validation_block.hpp"
 #include "pneumo/synthesize/synthesize.hpp"
+#include "pneumo/tune/proof.hpp"
 
 namespace pneumo::apps {
 namespace {
 
 struct CheckArgs {
   std::string gains_path, box_path;
+  std::string domain{"tube"};  // for a file without a certificate
   bool json{false};
   int threads{2};
 };
@@ -26,22 +30,28 @@ int RunCheckGains(const CheckArgs& a) {
   const model::Gains gains = model::ReadGains(a.gains_path);
   const std::optional<model::CertificateBlock> cert = model::CertificateOf(gains, a.gains_path);
   // The box: --box, else the certificate's, else Table I. The box fraction: the certificate's,
-  // else the whole box. The domain: the certificate's, else the paper's state box for the
-  // paper's trajectory.
+  // else the whole box. The domain: the certificate's, else --domain around the trajectory the
+  // gains were validated on (else the paper's): the tube of their own closed loops, as tune's
+  // proof, or the paper's state box.
   model::UncertaintyBox box;
   if (!a.box_path.empty())
     box = model::ReadBox(a.box_path);
   else if (cert)
     box = cert->box;
   const double fraction = cert ? cert->box_fraction : 1.0;
+  const auto validation = model::ValidationOf(gains, a.gains_path);
+  const model::Trajectory trajectory = validation && validation->trajectory
+                                           ? *validation->trajectory
+                                           : model::PaperTrajectory(gains.model.geometry.stroke_m);
   const synthesize::Domain domain =
       cert ? synthesize::DomainFromJson(cert->domain, a.gains_path, "/certificate/domain")
-           : synthesize::PaperDomain(gains.model, model::PaperTrajectory(gains.model.geometry.stroke_m));
+           : tune::ProofDomain(a.domain == "paper" ? synthesize::DomainKind::kPaper : synthesize::DomainKind::kTube,
+                               gains.model, box, trajectory, gains.controller);
   // A block computed for other gains (edited after checking) describes nothing in this file.
   const std::vector<std::string> stale = StaleBlocks(gains, a.gains_path);
   const bool fresh = stale.empty();
   synthesize::BoundsOptions options;
-  options.threads = a.threads;
+  options.threads = ThreadsOrAllCores(a.threads);
   const model::ControllerSettings& g = gains.controller;
   const synthesize::Certificate c =
       synthesize::Certify(gains.model, box, fraction, domain, g, options);
@@ -55,7 +65,10 @@ int RunCheckGains(const CheckArgs& a) {
   std::printf("gains alpha_m %.6g, alpha_M %.6g m/s^3, lambda %.6g 1/s, u_max %.3g V\n", g.alpha_m,
               g.alpha_M, g.lambda_per_s, g.u_max_V);
   std::printf("domain: %s, %zu box(es); box fraction %.4g\n",
-              cert ? "the certificate's" : "the paper's state box",
+              cert                   ? "the certificate's"
+              : a.domain == "paper"  ? "the paper's state box"
+              : validation && validation->trajectory ? "the tube around the validated trajectory"
+                                                     : "the tube around the paper's trajectory",
               domain.size(), fraction);
   const synthesize::CertifiedBounds& b = c.bounds;
   std::printf("  C   <= %.6g (reached %.6g)   K_m >= %.6g (reached %.6g)   K_M <= %.6g (reached %.6g)\n",
@@ -91,15 +104,21 @@ Command AddCheckGainsCommand(CLI::App* app) {
   auto args = std::make_shared<CheckArgs>();
   CLI::App* cmd = app->add_subcommand(
       "check-gains",
-      "Recompute certified C, K_m, K_M for a gains file (its certificate's domain and box, or the\n"
-      "paper's state box and Table I) and print the margins of eq. 18 and the peak input.\n"
+      "Recompute certified C, K_m, K_M for a gains file (its certificate's domain and box, or\n"
+      "--domain and Table I) and print the margins of eq. 18 and the peak input.\n"
       "Exit 0 only if the conditions hold and the file's certificate and validation still bind its\n"
       "gains (not edited since), 1 if not. Example:\n"
       "  pneumo check-gains gains.json --box data/box_table1.json");
   cmd->add_option("gains", args->gains_path, "pneumo.gains/1 file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--box", args->box_path, "pneumo.box/1 file (default: the certificate's, or Table I)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--threads", args->threads, "threads of the branch and bound")->check(CLI::Range(1, 64));
+  cmd->add_option("--domain", args->domain,
+                  "domain for a file without a certificate: tube (around the trajectory the gains were "
+                  "validated on, else the paper's) or paper (the paper's state box)")
+      ->check(CLI::IsMember({"paper", "tube"}));
+  cmd->add_option("--threads", args->threads,
+                  "threads of the branch and bound (0: all cores; the last digits differ with the count)")
+      ->check(CLI::Range(0, 256));
   cmd->add_flag("--json", args->json, "print the recomputed certificate block as JSON");
   return {cmd, [args] { return RunCheckGains(*args); }};
 }

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "input_checks.hpp"
 #include "stage_commands.hpp"
+#include "threads.hpp"
 #include "pneumo/identify/identify.hpp"
 #include "pneumo/identify/report.hpp"
 #include "pneumo/model/atomic_file.hpp"
@@ -76,7 +77,7 @@ int RunIdentify(const IdentifyArgs& args) {
   options.autodiff_segments = args.autodiff;
   options.flow_degree = args.flow_degree;
   options.segment_length_s = args.segment_length_s;
-  options.num_threads = args.threads;
+  options.num_threads = ThreadsOrAllCores(args.threads);
   identify::IdentifyResult result = identify::Identify(logs, initial, flows, options, validation);
   result.model.provenance["inputs"].push_back(
       {{"role", "initial"}, {"name", args.initial_path},
@@ -154,16 +155,16 @@ Command AddIdentifyCommand(CLI::App* app) {
       "--initial data/nominal_model.json -o model.json");
   cmd->add_option("logs", args->logs, "pneumo.log/1 files (one mass each)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)->default_str("");
   cmd->add_option("--initial", args->initial_path,
                   "pneumo.model/1: geometry, r, T, supply/exhaust taken as measured; the rest "
                   "are first guesses")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--flow", args->flows, "pneumo.flow/1 flow-bench files (metadata 'valve: P|N')")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)->default_str("");
   cmd->add_option("--validate-on", args->validate_on, "held-out pneumo.log/1 files")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)->default_str("");
   auto* volumes = cmd->add_option(
       "--dead-volumes", args->dead_volumes,
       "fixed: at the initial model's values; auto: estimated when the data determine them "
@@ -183,7 +184,9 @@ Command AddIdentifyCommand(CLI::App* app) {
   // A segment spans a few samples at least and a log at most (its count is duration / length).
   cmd->add_option("--segment-length", args->segment_length_s, "multiple-shooting segment [s], 0.01 to 100")
       ->check(FiniteRange(0.01, 100.0));
-  cmd->add_option("--threads", args->threads, "solver threads")->check(CLI::Range(1, 64));
+  cmd->add_option("--threads", args->threads,
+                  "solver threads (0: all cores; the fit differs in its last digits with the count)")
+      ->check(CLI::Range(0, 256));
   cmd->add_option("-o,--output", args->output, "the identified pneumo.model/1")->required();
   return {cmd, [args] { return RunIdentify(*args); }};
 }

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
                "(Laghrouche, Smaoui, Brun, Plestan). Run 'pneumo COMMAND --help' for each command."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(PNEUMO_VERSION));
+  // Every option's default in every --help (the subcommands inherit it).
+  app.option_defaults()->always_capture_default();
   const std::vector<pneumo::apps::Command> commands = {
       pneumo::apps::AddSimulateCommand(&app),
       pneumo::apps::AddIdentifyCommand(&app),

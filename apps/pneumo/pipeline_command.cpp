@@ -158,11 +158,11 @@ Command AddPipelineCommand(CLI::App* app) {
       "Example:\n  pneumo pipeline data/logs/tracking_17kg.csv data/logs/tracking_27kg.csv \\\n"
       "      --initial data/nominal_model.json --flow data/flow_bench_P.csv data/flow_bench_N.csv \\\n"
       "      --validate-on data/logs/tracking_47kg_validation.csv -o out/pipeline");
-  cmd->add_option("logs", a->logs, "pneumo.log/1 identification logs")->required()->check(CLI::ExistingFile);
+  cmd->add_option("logs", a->logs, "pneumo.log/1 identification logs")->required()->check(CLI::ExistingFile)->default_str("");
   cmd->add_option("--initial", a->initial_path, "pneumo.model/1: geometry, gas, supply (measured) and first guesses")
       ->required()->check(CLI::ExistingFile);
-  cmd->add_option("--flow", a->flows, "pneumo.flow/1 flow-bench files")->check(CLI::ExistingFile);
-  cmd->add_option("--validate-on", a->validate_on, "held-out logs")->check(CLI::ExistingFile);
+  cmd->add_option("--flow", a->flows, "pneumo.flow/1 flow-bench files")->check(CLI::ExistingFile)->default_str("");
+  cmd->add_option("--validate-on", a->validate_on, "held-out logs")->check(CLI::ExistingFile)->default_str("");
   cmd->add_option("-o,--output", a->output_dir, "output directory")->required();
   cmd->add_option("--box", a->box_path, "pneumo.box/1 to use instead of the identified box")
       ->check(CLI::ExistingFile);

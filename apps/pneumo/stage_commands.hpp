@@ -33,7 +33,7 @@ int RunIdentify(const IdentifyArgs& args);
 // fraction of it that has gains), 1 when none exist.
 struct SynthesizeArgs {
   std::string model_path, box_path, trajectory_path, output_path;
-  std::string domain{"paper"}, solver{"nlopt"}, objective{"accuracy"};
+  std::string domain{"tube"}, solver{"nlopt"}, objective{"accuracy"};
   double u_max_V{10.0}, sample_time_s{0.004}, margin{0.10}, gap{0.05};
   double pressure_margin_Pa{0.3e5};
   int threads{2};

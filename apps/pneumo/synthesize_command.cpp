@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "input_checks.hpp"
 #include "stage_commands.hpp"
+#include "threads.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/synthesize/synthesize.hpp"
 
@@ -50,7 +51,7 @@ int RunSynthesize(const SynthesizeArgs& a) {
   o.search.sample_time_s = a.sample_time_s;
   o.search.u_max_V = a.u_max_V;
   o.bounds.gap_tolerance = a.gap;
-  o.bounds.threads = a.threads;
+  o.bounds.threads = ThreadsOrAllCores(a.threads);
   o.progress = [](const std::string& line) { std::cerr << "synthesize: " << line << std::endl; };
 
   const synthesize::SynthesizeResult r = synthesize::Synthesize(nominal, box, trajectory, o);
@@ -100,7 +101,9 @@ Command AddSynthesizeCommand(CLI::App* app) {
   cmd->add_option("--box", args->box_path, "pneumo.box/1 file (default: Table I)")->check(CLI::ExistingFile);
   cmd->add_option("--trajectory", args->trajectory_path, "pneumo.trajectory/1 file (default: the paper's)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--domain", args->domain, "paper: the paper's state box; tube: around the trajectory")
+  cmd->add_option("--domain", args->domain,
+                  "tube: boxes around the trajectory (the states it visits); paper: the paper's state box "
+                  "(section IV)")
       ->check(CLI::IsMember({"paper", "tube"}));
   cmd->add_option("--solver", args->solver, "gain search backend")->check(CLI::IsMember({"nlopt", "ipopt"}));
   cmd->add_option("--objective", args->objective,
@@ -117,7 +120,9 @@ Command AddSynthesizeCommand(CLI::App* app) {
       ->check(CLI::Range(1e-6, 0.5));
   cmd->add_option("--pressure-margin", args->pressure_margin_Pa, "tube: pressure margin [Pa]")->check(Finite())
       ->check(FiniteRange(0.0, 1e7));
-  cmd->add_option("--threads", args->threads, "threads of the branch and bound")->check(CLI::Range(1, 64));
+  cmd->add_option("--threads", args->threads,
+                  "threads of the branch and bound (0: all cores; the last digits differ with the count)")
+      ->check(CLI::Range(0, 256));
   cmd->add_flag("--json", args->json, "print the result as one JSON object");
   cmd->add_option("-o,--output", args->output_path, "pneumo.gains/1 file to write")->required();
   return {cmd, [args] { return RunSynthesize(*args); }};

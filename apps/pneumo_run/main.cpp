@@ -184,6 +184,7 @@ int main(int argc, char** argv) {
                ": drives a bench with a pneumo.gains/1 file. Runs the trajectory, writes the\n"
                "run as pneumo.log/1 and prints the loop's statistics and the tracking metrics.\n"
                "Exit codes: 0 completed, 3 safety stop, 130 Ctrl-C, 2 user error."};
+  app.set_version_flag("--version", std::string(PNEUMO_VERSION));
   Args args;
   app.add_option("gains", args.gains_path, "Gains file (pneumo.gains/1)")
       ->required()
