@@ -20,6 +20,7 @@ namespace pneumo::validate {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 namespace fs = std::filesystem;
 
 const char* kHandTuned = PNEUMO_SOURCE_DIR "/data/gains_hand_tuned.json";
@@ -183,6 +184,36 @@ TEST(Validation, JUnitHasOneCasePerRuleAndNamesTheFailures) {
   EXPECT_THAT(xml, HasSubstr("name=\"max_tracking_error\""));
   EXPECT_THAT(xml, HasSubstr("2 of 2 runs break max_error_m"));
   EXPECT_THAT(xml, HasSubstr("bad&lt;gains&gt;.json"));
+}
+
+// The file's failure count is 0 exactly when the verdict passes: a spec that tolerates the two
+// failing runs passes, and its rule's case says what it tolerated; one fewer allowed, it fails.
+TEST(Validation, JUnitFailsExactlyWhenTheVerdictFails) {
+  Scenario s = HandTuned();
+  s.gains.controller.alpha_m = 1.0;
+  s.gains.controller.alpha_M = 4.0;
+  s.trajectory = ShortMove();
+  ValidationOptions o;
+  o.sampling = {.random_runs = 1, .seed = 1, .include_corners = false};
+  Spec spec = DefaultSpec();
+  spec.max_failure_probability = 1.0;  // 2 runs cannot bound it below 1
+  spec.max_failed_runs = 2;
+  const ValidationResult tolerated = Validate(s, spec, o);
+  ASSERT_TRUE(tolerated.verdict.pass);
+  ASSERT_EQ(tolerated.verdict.failures, 2u);
+  const std::string pass_xml = JUnitXml(tolerated, spec, "gains.json");
+  EXPECT_THAT(pass_xml, HasSubstr("<testsuites name=\"pneumo validate\" tests=\"6\" failures=\"0\""));
+  EXPECT_THAT(pass_xml, Not(HasSubstr("<failure")));
+  EXPECT_THAT(pass_xml, HasSubstr("2 of 2 runs break max_error_m &lt;= 0.003 (worst"));
+  EXPECT_THAT(pass_xml, HasSubstr("within what the spec tolerates (max_failed_runs 2"));
+
+  spec.max_failed_runs = 1;
+  const ValidationResult failed = Validate(s, spec, o);
+  ASSERT_FALSE(failed.verdict.pass);
+  const std::string fail_xml = JUnitXml(failed, spec, "gains.json");
+  EXPECT_THAT(fail_xml, Not(HasSubstr("failures=\"0\"")));
+  EXPECT_THAT(fail_xml, HasSubstr("<failure message=\"2 of 2 runs break max_error_m"));
+  EXPECT_THAT(fail_xml, HasSubstr("<failure message=\"2 failing runs of 2"));
 }
 
 }  // namespace

@@ -9,10 +9,6 @@
 namespace pneumo::validate {
 namespace {
 
-struct Case {
-  std::string classname, name, failure, details;
-};
-
 std::string Format(const char* format, double a, double b = 0.0) {
   char buffer[160];
   std::snprintf(buffer, sizeof buffer, format, a, b);
@@ -47,21 +43,27 @@ std::string XmlEscape(const std::string& text) {
   return out;
 }
 
-std::string JUnitXml(const ValidationResult& r, const Spec& spec, const std::string& gains_path) {
-  std::vector<Case> cases;
+JUnitSuite ValidationSuite(const ValidationResult& r, const Spec& spec, const std::string& gains_path) {
+  JUnitSuite suite{"pneumo validate " + gains_path, r.monte_carlo.wall_time_s, {}, {}};
   const std::size_t runs = r.verdict.runs;
   for (const RuleOutcome& o : r.verdict.rules) {
-    Case c{"pneumo.validate.spec", o.rule.name, "", ""};
+    JUnitCase c{"pneumo.validate.spec", o.rule.name, "", ""};
     c.details = o.rule.metric + " " + Limit(o.rule) + "; worst " + Format("%.6g", o.worst_value) +
                 " at sample " + std::to_string(o.worst_index);
-    if (o.failures > 0)
-      c.failure = std::to_string(o.failures) + " of " + std::to_string(runs) + " runs break " +
-                  o.rule.metric + " " + Limit(o.rule) + " (worst " + Format("%.6g", o.worst_value) +
-                  " at sample " + std::to_string(o.worst_index) + ")";
-    cases.push_back(c);
+    if (o.failures > 0) {
+      const std::string broken = std::to_string(o.failures) + " of " + std::to_string(runs) + " runs break " +
+                                 o.rule.metric + " " + Limit(o.rule) + " (worst " + Format("%.6g", o.worst_value) +
+                                 " at sample " + std::to_string(o.worst_index) + ")";
+      if (r.verdict.pass)
+        c.details = broken + ", within what the spec tolerates (max_failed_runs " +
+                    std::to_string(spec.max_failed_runs) + ", the bound below)";
+      else
+        c.failure = broken;
+    }
+    suite.cases.push_back(c);
   }
   {
-    Case c{"pneumo.validate.verdict", "failure_probability", "", ""};
+    JUnitCase c{"pneumo.validate.verdict", "failure_probability", "", ""};
     c.details = std::to_string(r.verdict.failures) + " failing runs of " + std::to_string(runs) +
                 Format("; %.0f %% upper bound %.6g", 100.0 * spec.confidence,
                        r.verdict.failure_probability_upper) +
@@ -69,10 +71,10 @@ std::string JUnitXml(const ValidationResult& r, const Spec& spec, const std::str
     if (r.verdict.failures > spec.max_failed_runs ||
         r.verdict.failure_probability_upper > spec.max_failure_probability)
       c.failure = c.details;
-    cases.push_back(c);
+    suite.cases.push_back(c);
   }
   if (r.worst_case) {
-    Case c{"pneumo.validate.verdict", "worst_case_search", "", ""};
+    JUnitCase c{"pneumo.validate.verdict", "worst_case_search", "", ""};
     c.details = Format("max error %.6g m after %.0f simulations",
                        r.worst_case->result.metrics.max_error_m,
                        static_cast<double>(r.worst_case->simulations));
@@ -81,39 +83,54 @@ std::string JUnitXml(const ValidationResult& r, const Spec& spec, const std::str
       for (const std::string& b : r.worst_case->broken_rules) c.failure += " " + b;
       c.failure += "; " + c.details;
     }
-    cases.push_back(c);
+    suite.cases.push_back(c);
   }
-  std::size_t failures = 0;
-  for (const Case& c : cases) failures += c.failure.empty() ? 0 : 1;
+  suite.properties = {{"gains", gains_path},
+                      {"plant", ToString(r.scenario.plant)},
+                      {"runs", std::to_string(runs)},
+                      {"seed", std::to_string(r.plan.options().seed)},
+                      {"sampling", ToString(r.plan.options().method)},
+                      {"verdict", r.verdict.pass ? "pass" : "fail"}};
+  return suite;
+}
+
+std::string JUnitXml(const std::string& name, const std::vector<JUnitSuite>& suites) {
+  const auto failures_of = [](const JUnitSuite& s) {
+    std::size_t n = 0;
+    for (const JUnitCase& c : s.cases) n += c.failure.empty() ? 0 : 1;
+    return n;
+  };
+  std::size_t tests = 0, failures = 0;
+  double time_s = 0.0;
+  for (const JUnitSuite& s : suites) tests += s.cases.size(), failures += failures_of(s), time_s += s.time_s;
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  x << "<testsuites name=\"pneumo validate\" tests=\"" << cases.size() << "\" failures=\""
-    << failures << "\" time=\"" << r.monte_carlo.wall_time_s << "\">\n";
-  x << "  <testsuite name=\"" << XmlEscape("pneumo validate " + gains_path) << "\" tests=\""
-    << cases.size() << "\" failures=\"" << failures << "\" errors=\"0\" time=\""
-    << r.monte_carlo.wall_time_s << "\">\n";
-  x << "    <properties>\n";
-  const auto property = [&x](const std::string& name, const std::string& value) {
-    x << "      <property name=\"" << XmlEscape(name) << "\" value=\"" << XmlEscape(value) << "\"/>\n";
-  };
-  property("gains", gains_path);
-  property("plant", ToString(r.scenario.plant));
-  property("runs", std::to_string(runs));
-  property("seed", std::to_string(r.plan.options().seed));
-  property("sampling", ToString(r.plan.options().method));
-  property("verdict", r.verdict.pass ? "pass" : "fail");
-  x << "    </properties>\n";
-  for (const Case& c : cases) {
-    x << "    <testcase classname=\"" << c.classname << "\" name=\"" << XmlEscape(c.name)
-      << "\" time=\"0\">\n";
-    if (!c.failure.empty())
-      x << "      <failure message=\"" << XmlEscape(c.failure) << "\" type=\"spec\">"
-        << XmlEscape(c.details) << "</failure>\n";
-    x << "      <system-out>" << XmlEscape(c.details) << "</system-out>\n";
-    x << "    </testcase>\n";
+  x << "<testsuites name=\"" << XmlEscape(name) << "\" tests=\"" << tests << "\" failures=\"" << failures
+    << "\" time=\"" << time_s << "\">\n";
+  for (const JUnitSuite& s : suites) {
+    x << "  <testsuite name=\"" << XmlEscape(s.name) << "\" tests=\"" << s.cases.size() << "\" failures=\""
+      << failures_of(s) << "\" errors=\"0\" time=\"" << s.time_s << "\">\n";
+    x << "    <properties>\n";
+    for (const auto& [key, value] : s.properties)
+      x << "      <property name=\"" << XmlEscape(key) << "\" value=\"" << XmlEscape(value) << "\"/>\n";
+    x << "    </properties>\n";
+    for (const JUnitCase& c : s.cases) {
+      x << "    <testcase classname=\"" << XmlEscape(c.classname) << "\" name=\"" << XmlEscape(c.name)
+        << "\" time=\"0\">\n";
+      if (!c.failure.empty())
+        x << "      <failure message=\"" << XmlEscape(c.failure) << "\" type=\"spec\">"
+          << XmlEscape(c.details) << "</failure>\n";
+      x << "      <system-out>" << XmlEscape(c.details) << "</system-out>\n";
+      x << "    </testcase>\n";
+    }
+    x << "  </testsuite>\n";
   }
-  x << "  </testsuite>\n</testsuites>\n";
+  x << "</testsuites>\n";
   return x.str();
+}
+
+std::string JUnitXml(const ValidationResult& r, const Spec& spec, const std::string& gains_path) {
+  return JUnitXml("pneumo validate", {ValidationSuite(r, spec, gains_path)});
 }
 
 void WriteJUnit(const std::string& path, const ValidationResult& result, const Spec& spec,
