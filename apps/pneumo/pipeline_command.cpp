@@ -2,19 +2,24 @@
 // the steps, each step the very function its own command runs.
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
 #include "input_checks.hpp"
+#include "pneumo/model/atomic_file.hpp"
 #include "pneumo/model/flow_io.hpp"
 #include "pneumo/model/log_io.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "stage_commands.hpp"
+#include "text_to_stderr.hpp"
 #include "verdicts.hpp"
 #include "pneumo/tune/envelope.hpp"
+#include "pneumo/validate/junit.hpp"
 #include "pneumo/validate/spec.hpp"
 
 namespace pneumo::apps {
@@ -26,10 +31,32 @@ struct PipelineArgs {
   std::string domain{"tube"}, plant{"model"}, mass_range;
   std::size_t runs{1000}, budget{60000};
   std::uint64_t seed{1};
-  int threads{0};
+  std::optional<int> threads;  // unset: each step's own default
+  bool json{false};
 };
 
 void Step(const char* title) { std::printf("\n== %s\n", title); std::fflush(stdout); }
+
+nlohmann::json PathOrNull(bool exists, const std::string& path) {
+  return exists ? nlohmann::json(path) : nlohmann::json(nullptr);
+}
+
+std::size_t Failures(const validate::JUnitSuite& suite) {
+  std::size_t n = 0;
+  for (const validate::JUnitCase& c : suite.cases) n += c.failure.empty() ? 0 : 1;
+  return n;
+}
+
+// DIR/junit.xml: the pipeline's own suite (a case per step, failing where the step failed: the
+// identification, the tuned gains passing over only part of the box, the validation), then the
+// validation's suite when it ran. Its failure count is 0 exactly when the pipeline exits 0.
+void WriteJUnit(const std::string& path, const validate::JUnitSuite& steps,
+                const std::optional<validate::JUnitSuite>& validation) {
+  std::vector<validate::JUnitSuite> suites{steps};
+  if (validation) suites.push_back(*validation);
+  model::WriteFileAtomically(path, validate::JUnitXml("pneumo pipeline", suites));
+  std::printf("wrote %s\n", path.c_str());
+}
 
 int RunPipeline(const PipelineArgs& a) {
   namespace fs = std::filesystem;
@@ -60,6 +87,30 @@ int RunPipeline(const PipelineArgs& a) {
     if (fs::exists(dir + "/report")) CheckOutputDirectory("--output", dir + "/report");
   }
   fs::create_directories(a.output_dir);
+  TextToStderr text(a.json);  // with --json the steps' text goes to stderr
+  const std::string junit_path = dir + "/junit.xml";
+  validate::JUnitSuite steps{"pneumo pipeline " + dir, 0.0, {{"output", dir}}, {}};
+  std::optional<validate::JUnitSuite> validation_suite;
+  nlohmann::json summary = {{"files", {{"model", nullptr}, {"box", nullptr}, {"certified_gains", nullptr},
+                                       {"gains", nullptr}, {"envelope_box", nullptr}, {"report", nullptr},
+                                       {"junit", junit_path}}}};
+  // The JUnit file, the JSON (with --json) and the exit code, from the same cases.
+  const auto finish = [&](int rc) {
+    const std::size_t failures = Failures(steps) + (validation_suite ? Failures(*validation_suite) : 0);
+    if (rc == 0 && failures > 0) rc = 1;
+    WriteJUnit(junit_path, steps, validation_suite);
+    if (a.json) {
+      summary["passed"] = rc == 0;
+      summary["exit_code"] = rc;
+      summary["junit_failures"] = failures;
+      text.Restore();
+      std::cout << summary.dump() << "\n";
+    }
+    return rc;
+  };
+  const auto step_case = [&](const std::string& name, const std::string& failure, const std::string& details) {
+    steps.cases.push_back({"pneumo.pipeline", name, failure, details});
+  };
 
   Step("identify");
   IdentifyArgs id;
@@ -69,11 +120,18 @@ int RunPipeline(const PipelineArgs& a) {
   id.validate_on = a.validate_on;
   id.box_out = box_path;
   id.output = model_path;
+  if (a.threads) id.threads = *a.threads;
   if (const int rc = RunIdentify(id); rc != 0) {
-    std::printf("pipeline: identification failed; stopping (nothing after %s was written)\n",
-                model_path.c_str());
-    return rc;
+    std::printf("pipeline: identification failed; stopping (nothing after %s was written but %s)\n",
+                model_path.c_str(), junit_path.c_str());
+    step_case("identify", "the identification failed (see its message); no later step ran", "");
+    summary["steps"]["identify"] = {{"passed", false}};
+    return finish(rc);
   }
+  step_case("identify", "", "identified " + model_path + " and " + box_path);
+  summary["steps"]["identify"] = {{"passed", true}};
+  summary["files"]["model"] = model_path;
+  summary["files"]["box"] = box_path;
   // The box the gains must hold over: the user's, else the one identified from the data.
   const std::string whole_box = a.box_path.empty() ? box_path : a.box_path;
 
@@ -84,9 +142,19 @@ int RunPipeline(const PipelineArgs& a) {
   sy.trajectory_path = a.trajectory_path;
   sy.domain = a.domain;
   sy.output_path = certified_path;
+  if (a.threads) sy.threads = *a.threads;
   const bool certified = RunSynthesize(sy) == 0;
   if (!certified)
     std::printf("pipeline: no certified gains; tuning starts from nothing\n");
+  // Not a failure: the certificate says where eq. 18 proves, often nowhere; tune decides.
+  nlohmann::json certified_fraction = nullptr;
+  if (certified)
+    certified_fraction = model::ReadGains(certified_path).certificate.at("box_fraction");
+  step_case("synthesize", "",
+            certified ? "certified gains for box fraction " + certified_fraction.dump() + " in " + certified_path
+                      : "no gains satisfy eq. 18 on any fraction of the box (not a failure: tune starts from nothing)");
+  summary["steps"]["synthesize"] = {{"certified", certified}, {"box_fraction", certified_fraction}};
+  summary["files"]["certified_gains"] = PathOrNull(certified, certified_path);
 
   Step("tune (gains that meet the spec over the whole box, by robust simulation)");
   TuneArgs tu;
@@ -101,18 +169,47 @@ int RunPipeline(const PipelineArgs& a) {
   tu.budget = a.budget;
   tu.runs = a.runs;
   tu.seed = a.seed;
-  tu.threads = a.threads;
+  tu.threads = a.threads.value_or(0);
   tu.output_path = gains_path;
   tu.command_line = "pneumo pipeline (tune step: pneumo tune " + model_path + " --box " + whole_box +
                     (a.trajectory_path.empty() ? "" : " --trajectory " + a.trajectory_path) +
                     (a.mass_range.empty() ? "" : " --mass-range " + a.mass_range) + ")";
-  (void)RunTune(tu);
+  const int tune_rc = RunTune(tu);
 
   // The validation's box as a file, so that the report can be regenerated: the whole box with
   // the envelope (the gains' model holds the re-centred nominal mass).
   const model::Gains tuned = model::ReadGains(gains_path);
   model::WriteBox(envelope_path, model::BoxFromJson(tuned.tuning.at("envelope").at("box"), gains_path,
                                                     "/tuning/envelope/box"));
+  summary["files"]["gains"] = gains_path;
+  summary["files"]["envelope_box"] = envelope_path;
+  {
+    // The tuned gains passing over only part of the box is a failing case, with where they pass.
+    std::string failure;
+    if (tuned.tuning.contains("failure")) {
+      const nlohmann::json& f = tuned.tuning.at("failure");
+      char text_[400];
+      std::snprintf(text_, sizeof text_,
+                    "the tuned gains pass over %.3g of the box only (bisection); worst run: sample %zu, true "
+                    "mass %.2f kg, rule %s",
+                    f.at("passing_box_fraction").get<double>(), f.at("worst_run").at("index").get<std::size_t>(),
+                    f.at("worst_run").at("mass_kg").get<double>(), f.at("binding_rule").get<std::string>().c_str());
+      failure = text_;
+    } else if (tune_rc != 0) {
+      failure = "the tuned gains fail their validation over the whole box";
+    }
+    char details[200];
+    std::snprintf(details, sizeof details, "alpha_m %.6g, alpha_M %.6g m/s^3, lambda %.6g 1/s; worst normalized excess %.4g",
+                  tuned.controller.alpha_m, tuned.controller.alpha_M, tuned.controller.lambda_per_s,
+                  tuned.tuning.at("objective").get<double>());
+    step_case("tune", failure, details);
+    summary["steps"]["tune"] = {{"passed", failure.empty()},
+                                {"controller", {{"alpha_m", tuned.controller.alpha_m},
+                                                {"alpha_M", tuned.controller.alpha_M},
+                                                {"lambda_per_s", tuned.controller.lambda_per_s}}},
+                                {"objective", tuned.tuning.at("objective")},
+                                {"failure", tuned.tuning.value("failure", nlohmann::json(nullptr))}};
+  }
 
   Step("validate (over the whole box and the envelope)");
   ValidateArgs va;
@@ -122,13 +219,21 @@ int RunPipeline(const PipelineArgs& a) {
   va.spec_path = a.spec_path;
   va.runs = a.runs;
   va.seed = a.seed;
-  va.threads = a.threads;
+  va.threads = a.threads.value_or(0);
   va.trajectory_path = a.trajectory_path;
   va.report_dir = dir + "/report";
-  va.junit_path = dir + "/junit.xml";
+  va.junit_suite = &validation_suite.emplace();  // the pipeline writes junit.xml, with its own cases
   va.command_line = "pneumo pipeline (validate step)";
-  const int rc = RunValidate(va);
+  const int validate_rc = RunValidate(va);
   const model::Gains gains = model::ReadGains(gains_path);
+  step_case("validate", validate_rc == 0 ? "" : "the tuned gains fail validation over the whole box and the envelope",
+            "see the suite " + validation_suite->name);
+  summary["steps"]["validate"] = {{"passed", validate_rc == 0}};
+  const int rc = validate_rc == 0 && Failures(steps) > 0 ? 1 : validate_rc;
+  summary["files"]["report"] = dir + "/report/report.md";
+  summary["certificate"] = {{"holds", gains.certificate.value("holds", false)},
+                            {"box_fraction", gains.certificate.value("box_fraction", 0.0)}};
+  summary["validation"] = gains.validation;
   std::printf("\npipeline: %s: model %s, box %s, gains %s (certificate, validation and tuning "
               "inside), report %s/report/report.md\n",
               rc == 0 ? "PASS" : "FAIL", model_path.c_str(), whole_box.c_str(), gains_path.c_str(),
@@ -142,7 +247,7 @@ int RunPipeline(const PipelineArgs& a) {
                 f.at("worst_run").at("mass_kg").get<double>(), f.at("binding_rule").get<std::string>().c_str(),
                 dir.c_str());
   }
-  return rc;
+  return finish(rc);
 }
 
 }  // namespace
@@ -154,7 +259,8 @@ Command AddPipelineCommand(CLI::App* app) {
       "identify -> synthesize -> tune -> validate in one command. Writes DIR/model.json, DIR/box.json\n"
       "(identified), DIR/certified_gains.json (synthesize), DIR/gains.json (tuned: certificate,\n"
       "validation and tuning inside), DIR/envelope_box.json, DIR/report/ and DIR/junit.xml.\n"
-      "Exit 0 when the tuned gains pass validation over the whole box (and --mass-range), 1 if not.\n"
+      "Exit 0 when the tuned gains pass validation over the whole box (and --mass-range), 1 if not\n"
+      "(or when identification fails), 2 on an error; junit.xml fails exactly when the exit is not 0.\n"
       "Example:\n  pneumo pipeline data/logs/tracking_17kg.csv data/logs/tracking_27kg.csv \\\n"
       "      --initial data/nominal_model.json --flow data/flow_bench_P.csv data/flow_bench_N.csv \\\n"
       "      --validate-on data/logs/tracking_47kg_validation.csv -o out/pipeline");
@@ -178,7 +284,13 @@ Command AddPipelineCommand(CLI::App* app) {
   cmd->add_option("--budget", a->budget, "closed-loop simulations of tune's search")->check(NotNegative())
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))->capture_default_str();
   cmd->add_option("--seed", a->seed, "Monte Carlo seed")->check(NotNegative());
-  cmd->add_option("--threads", a->threads, "threads (0: all cores)")->check(CLI::Range(0, 256));
+  cmd->add_option("--threads", a->threads,
+                  "threads of every step (0: all cores; default: each step's own, 2 for identify and "
+                  "synthesize, all cores for tune and validate)")
+      ->check(CLI::Range(0, 256));
+  cmd->add_flag("--json", a->json,
+                "print the verdict, each step's outcome, the files and the validation block as one "
+                "JSON object; the steps' text goes to stderr");
   return {cmd, [a] { return RunPipeline(*a); }};
 }
 

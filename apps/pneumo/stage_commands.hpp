@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "pneumo/validate/junit.hpp"
+
 namespace pneumo::apps {
 
 // pneumo identify: exit 0 when the fit converged and the model was written, 1 when it did not.
@@ -59,7 +61,10 @@ struct ValidateArgs {
   std::string trajectory_path;
   std::string rig_path;
   bool no_write{false};
+  bool json{false};
   std::string command_line;
+  // When set, the validation's JUnit suite is stored here (the pipeline's junit.xml holds it).
+  validate::JUnitSuite* junit_suite{nullptr};
   // Which flags were given (replay takes the others from the validation block).
   bool given_plant{}, given_runs{}, given_seed{}, given_sampling{};
 };

@@ -3,6 +3,7 @@
 // Exit code: 0 pass, 1 fail, 2 error (main turns exceptions into 2).
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,6 +13,7 @@
 #include "commands.hpp"
 #include "input_checks.hpp"
 #include "stage_commands.hpp"
+#include "text_to_stderr.hpp"
 #include "verdicts.hpp"
 #include "pneumo/model/certificate_block.hpp"
 #include "pneumo/model/errors.hpp"
@@ -163,6 +165,7 @@ void PrintSummary(const validate::ValidationResult& r, const validate::Spec& spe
 }
 
 int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec& spec) {
+  TextToStderr text(args.json);
   // Unless flags say otherwise, replay what the validation block says was run.
   const Blocks blocks = ReadBlocks(gains, args.gains_path);
   std::string from_block;
@@ -202,6 +205,13 @@ int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec
   std::printf("sample %zu %s the spec", run.sample.index, broken.empty() ? "passes" : "FAILS");
   for (const std::string& b : broken) std::printf(" %s", b.c_str());
   std::printf("\n");
+  if (args.json) {
+    text.Restore();
+    std::cout << nlohmann::json{{"gains", args.gains_path}, {"passed", broken.empty()},
+                                {"replay", validate::RunToJson(scenario, spec, run)},
+                                {"report", out.markdown_path}}.dump()
+              << "\n";
+  }
   return broken.empty() ? 0 : 1;
 }
 
@@ -211,6 +221,7 @@ int RunValidate(const ValidateArgs& args) {
   const model::Gains gains = model::ReadGains(args.gains_path);
   const validate::Spec spec = args.spec_path.empty() ? validate::DefaultSpec() : validate::ReadSpec(args.spec_path);
   if (args.replay) return RunReplay(args, gains, spec);
+  TextToStderr text(args.json);
 
   const Blocks blocks = ReadBlocks(gains, args.gains_path);
   NoteStaleBlocks(gains, args.gains_path);
@@ -248,12 +259,14 @@ int RunValidate(const ValidateArgs& args) {
 
   // The report and the JUnit file first, the gains file last: when one of them fails, the
   // gains file keeps its earlier validation block.
+  std::string report_path;
   if (!args.report_dir.empty()) {
     char hint[160];
     std::snprintf(hint, sizeof hint, "--plant %s --runs %zu --seed %llu --sampling %s", args.plant.c_str(),
                   args.runs, static_cast<unsigned long long>(args.seed), args.sampling.c_str());
     validate::ReportOptions ro{args.gains_path, box_source, args.command_line, hint, "gnuplot"};
     const validate::ReportOutcome out = validate::WriteReport(args.report_dir, r, spec, ro);
+    report_path = out.markdown_path;
     if (out.plots_ok)
       std::printf("wrote %s with %zu plots\n", out.markdown_path.c_str(), out.pngs.size());
     else
@@ -263,9 +276,26 @@ int RunValidate(const ValidateArgs& args) {
     validate::WriteJUnit(args.junit_path, r, spec, args.gains_path);
     std::printf("wrote %s\n", args.junit_path.c_str());
   }
+  if (args.junit_suite) *args.junit_suite = validate::ValidationSuite(r, spec, args.gains_path);
+  const nlohmann::json block = validate::ValidationBlock(r, spec, box_source);
   if (!args.no_write) {
-    validate::WriteValidationIntoGains(args.gains_path, validate::ValidationBlock(r, spec, box_source));
+    validate::WriteValidationIntoGains(args.gains_path, block);
     std::printf("wrote the validation block into %s\n", args.gains_path.c_str());
+  }
+  if (args.json) {
+    // The block as written into the gains file (verdict, counts, bound, aggregates, failing and
+    // worst runs), and where the other outputs went.
+    text.Restore();
+    std::cout << nlohmann::json{{"gains", args.gains_path},
+                                {"passed", r.verdict.pass},
+                                {"runs", r.verdict.runs},
+                                {"failures", r.verdict.failures},
+                                {"failure_probability_upper", r.verdict.failure_probability_upper},
+                                {"wrote_validation_block", !args.no_write},
+                                {"junit", args.junit_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.junit_path)},
+                                {"report", report_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(report_path)},
+                                {"validation", block}}.dump()
+              << "\n";
   }
   return r.verdict.pass ? 0 : 1;
 }
@@ -287,10 +317,10 @@ Command AddValidateCommand(CLI::App* app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--spec", args->spec_path, "pneumo.spec/1 pass rule (default: built in, = data/spec_default.json)")
       ->check(CLI::ExistingFile);
-  auto* runs = cmd->add_option("--runs", args->runs, "random samples, besides the nominal and the 128 corners (default 1000)")
+  auto* runs = cmd->add_option("--runs", args->runs, "random samples, besides the nominal and the 128 corners")
       ->check(NotNegative())->check(CLI::Range(std::size_t{0}, std::size_t{10000000}));
   auto* seed = cmd->add_option("--seed", args->seed, "master seed: sample i uses a generator seeded from (seed, i)")->check(NotNegative());
-  cmd->add_option("--threads", args->threads, "worker threads (default: all cores); results do not depend on it")
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores); results do not depend on it")
       ->check(CLI::Range(0, 256));
   auto* sampling = cmd->add_option("--sampling", args->sampling, "random samples: lhs (Latin hypercube) or uniform")
       ->check(CLI::IsMember({"lhs", "uniform"}));
@@ -303,6 +333,9 @@ Command AddValidateCommand(CLI::App* app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--rig", args->rig_path, "pneumo.rig/1 parameters for --plant rig")->check(CLI::ExistingFile);
   cmd->add_flag("--no-write", args->no_write, "do not write the validation block into the gains file");
+  cmd->add_flag("--json", args->json,
+                "print the validation block (verdict, counts, bound, aggregates, failing runs) and the "
+                "outputs as one JSON object; the text goes to stderr");
   return {cmd, [args, plant, runs, seed, sampling] {
             args->given_plant = plant->count() > 0;
             args->given_runs = runs->count() > 0;
