@@ -31,4 +31,24 @@ inline Output RunCommand(const std::string& command) {
   return {WEXITSTATUS(status), out};
 }
 
+// Runs `command` with sh, stdout and stderr apart (stderr through the file `stderr_path`): for
+// the commands whose stdout must carry one JSON object alone.
+struct SplitOutput {
+  int exit_code;
+  std::string out, err;
+};
+
+inline SplitOutput RunCommandSplit(const std::string& command, const std::string& stderr_path) {
+  FILE* pipe = popen((command + " 2>" + stderr_path).c_str(), "r");
+  if (pipe == nullptr) return {-1, "", "popen failed"};
+  std::string out = ReadAll(pipe);
+  const int status = pclose(pipe);
+  std::string err;
+  if (FILE* f = std::fopen(stderr_path.c_str(), "r")) {
+    err = ReadAll(f);
+    std::fclose(f);
+  }
+  return {WEXITSTATUS(status), out, err};
+}
+
 }  // namespace pneumo::test
