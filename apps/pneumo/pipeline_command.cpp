@@ -47,6 +47,30 @@ std::size_t Failures(const validate::JUnitSuite& suite) {
   return n;
 }
 
+// The tune step's failure, empty when it passed: the tuned gains passing over only part of the
+// box fails the case, saying where they pass and the worst run.
+std::string TuneFailure(const model::Gains& tuned, int tune_rc) {
+  if (tuned.tuning.contains("failure")) {
+    const nlohmann::json& f = tuned.tuning.at("failure");
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "the tuned gains pass over %.3g of the box only (bisection); worst run: sample %zu, true "
+                  "mass %.2f kg, rule %s",
+                  f.at("passing_box_fraction").get<double>(), f.at("worst_run").at("index").get<std::size_t>(),
+                  f.at("worst_run").at("mass_kg").get<double>(), f.at("binding_rule").get<std::string>().c_str());
+    return line;
+  }
+  return tune_rc == 0 ? "" : "the tuned gains fail their validation over the whole box";
+}
+
+std::string TuneDetails(const model::Gains& tuned) {
+  char line[200];
+  std::snprintf(line, sizeof line, "alpha_m %.6g, alpha_M %.6g m/s^3, lambda %.6g 1/s; worst normalized excess %.4g",
+                tuned.controller.alpha_m, tuned.controller.alpha_M, tuned.controller.lambda_per_s,
+                tuned.tuning.at("objective").get<double>());
+  return line;
+}
+
 // DIR/junit.xml: the pipeline's own suite (a case per step, failing where the step failed: the
 // identification, the tuned gains passing over only part of the box, the validation), then the
 // validation's suite when it ran. Its failure count is 0 exactly when the pipeline exits 0.
@@ -183,33 +207,13 @@ int RunPipeline(const PipelineArgs& a) {
                                                     "/tuning/envelope/box"));
   summary["files"]["gains"] = gains_path;
   summary["files"]["envelope_box"] = envelope_path;
-  {
-    // The tuned gains passing over only part of the box is a failing case, with where they pass.
-    std::string failure;
-    if (tuned.tuning.contains("failure")) {
-      const nlohmann::json& f = tuned.tuning.at("failure");
-      char text_[400];
-      std::snprintf(text_, sizeof text_,
-                    "the tuned gains pass over %.3g of the box only (bisection); worst run: sample %zu, true "
-                    "mass %.2f kg, rule %s",
-                    f.at("passing_box_fraction").get<double>(), f.at("worst_run").at("index").get<std::size_t>(),
-                    f.at("worst_run").at("mass_kg").get<double>(), f.at("binding_rule").get<std::string>().c_str());
-      failure = text_;
-    } else if (tune_rc != 0) {
-      failure = "the tuned gains fail their validation over the whole box";
-    }
-    char details[200];
-    std::snprintf(details, sizeof details, "alpha_m %.6g, alpha_M %.6g m/s^3, lambda %.6g 1/s; worst normalized excess %.4g",
-                  tuned.controller.alpha_m, tuned.controller.alpha_M, tuned.controller.lambda_per_s,
-                  tuned.tuning.at("objective").get<double>());
-    step_case("tune", failure, details);
-    summary["steps"]["tune"] = {{"passed", failure.empty()},
-                                {"controller", {{"alpha_m", tuned.controller.alpha_m},
-                                                {"alpha_M", tuned.controller.alpha_M},
-                                                {"lambda_per_s", tuned.controller.lambda_per_s}}},
-                                {"objective", tuned.tuning.at("objective")},
-                                {"failure", tuned.tuning.value("failure", nlohmann::json(nullptr))}};
-  }
+  step_case("tune", TuneFailure(tuned, tune_rc), TuneDetails(tuned));
+  summary["steps"]["tune"] = {{"passed", TuneFailure(tuned, tune_rc).empty()},
+                              {"controller", {{"alpha_m", tuned.controller.alpha_m},
+                                              {"alpha_M", tuned.controller.alpha_M},
+                                              {"lambda_per_s", tuned.controller.lambda_per_s}}},
+                              {"objective", tuned.tuning.at("objective")},
+                              {"failure", tuned.tuning.value("failure", nlohmann::json(nullptr))}};
 
   Step("validate (over the whole box and the envelope)");
   ValidateArgs va;

@@ -30,6 +30,10 @@
 namespace pneumo::apps {
 namespace {
 
+nlohmann::json PathOrNull(const std::string& path) {
+  return path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path);
+}
+
 std::string Percent(double x) { return std::to_string(static_cast<int>(std::lround(100 * x))); }
 
 // The command as a user would type it again (the flags that matter, with their values).
@@ -292,8 +296,8 @@ int RunValidate(const ValidateArgs& args) {
                                 {"failures", r.verdict.failures},
                                 {"failure_probability_upper", r.verdict.failure_probability_upper},
                                 {"wrote_validation_block", !args.no_write},
-                                {"junit", args.junit_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.junit_path)},
-                                {"report", report_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(report_path)},
+                                {"junit", PathOrNull(args.junit_path)},
+                                {"report", PathOrNull(report_path)},
                                 {"validation", block}}.dump()
               << "\n";
   }
