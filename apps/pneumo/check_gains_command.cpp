@@ -108,7 +108,7 @@ Command AddCheckGainsCommand(CLI::App* app) {
       "--domain and Table I) and print the margins of eq. 18 and the peak input.\n"
       "Exit 0 only if the conditions hold and the file's certificate and validation still bind its\n"
       "gains (not edited since), 1 if not. Example:\n"
-      "  pneumo check-gains gains.json --box data/box_table1.json");
+      "  pneumo check-gains data/gains_paper.json --box data/box_table1.json");
   cmd->add_option("gains", args->gains_path, "pneumo.gains/1 file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--box", args->box_path, "pneumo.box/1 file (default: the certificate's, or Table I)")
       ->check(CLI::ExistingFile);

@@ -230,8 +230,9 @@ Command AddTuneCommand(CLI::App* app) {
       "(NLopt DIRECT-L then Subplex on log-scaled gains). Then the largest box fraction on which\n"
       "eq. 18 proves convergence for them, and the full Monte Carlo validation over the whole box,\n"
       "both written into the gains file. Exit 0 when the validation passes, 1 when not. Example:\n"
-      "  pneumo tune out/model.json --box out/box.json --trajectory data/trajectory_gentle.json \\\n"
-      "      --mass-range 15:50 -o gains.json");
+      "  pneumo tune data/identified_model.json --box data/identified_box.json \\\n"
+      "      --trajectory data/trajectory_gentle.json"
+      " --mass-range 15:50 -o gains.json");
   cmd->add_option("model", a->model_path, "pneumo.model/1 nominal model")->required()->check(CLI::ExistingFile);
   cmd->add_option("--box", a->box_path, "pneumo.box/1 uncertainty box (e.g. identify's --box-out)")
       ->required()->check(CLI::ExistingFile);
