@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "pneumo/validate/junit.hpp"
+
 namespace pneumo::apps {
 
 // pneumo identify: exit 0 when the fit converged and the model was written, 1 when it did not.
@@ -33,7 +35,7 @@ int RunIdentify(const IdentifyArgs& args);
 // fraction of it that has gains), 1 when none exist.
 struct SynthesizeArgs {
   std::string model_path, box_path, trajectory_path, output_path;
-  std::string domain{"paper"}, solver{"nlopt"}, objective{"accuracy"};
+  std::string domain{"tube"}, solver{"nlopt"}, objective{"accuracy"};
   double u_max_V{10.0}, sample_time_s{0.004}, margin{0.10}, gap{0.05};
   double pressure_margin_Pa{0.3e5};
   int threads{2};
@@ -59,7 +61,10 @@ struct ValidateArgs {
   std::string trajectory_path;
   std::string rig_path;
   bool no_write{false};
+  bool json{false};
   std::string command_line;
+  // When set, the validation's JUnit suite is stored here (the pipeline's junit.xml holds it).
+  validate::JUnitSuite* junit_suite{nullptr};
   // Which flags were given (replay takes the others from the validation block).
   bool given_plant{}, given_runs{}, given_seed{}, given_sampling{};
 };
