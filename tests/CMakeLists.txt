@@ -80,6 +80,11 @@ if(TARGET pneumo_runtime_tests AND NOT PNEUMO_TSAN)
   add_dependencies(pneumo_runtime_tests pneumo-run pneumo-rig)
 endif()
 
+# validate's figure helpers (the zoom window, the ranges that hold a spec limit) are private.
+if(TARGET pneumo_validate_tests)
+  target_include_directories(pneumo_validate_tests PRIVATE ${PROJECT_SOURCE_DIR}/validate/src)
+endif()
+
 # The identify CLI smoke tests run `pneumo identify`; other identify tests check private pieces
 # (the analytic segment Jacobian against Ceres' autodiff).
 if(TARGET pneumo_identify_tests)

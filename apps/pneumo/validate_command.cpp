@@ -197,7 +197,8 @@ int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec
   validate::ReportOptions ro{args.gains_path, box_source, args.command_line, "", "gnuplot"};
   const validate::ReportOutcome out = validate::WriteReplay(replay_dir, scenario, spec, run, trace, ro);
   std::printf("wrote %s (%s)\n", out.markdown_path.c_str(),
-              out.plots_ok ? "time series and 2 plots" : ("no plots: " + out.plot_message).c_str());
+              out.plots_ok ? ("time series and " + std::to_string(out.pngs.size()) + " plots").c_str()
+                           : ("no plots: " + out.plot_message).c_str());
   const auto broken = validate::BrokenRules(spec, run.result);
   std::printf("sample %zu %s the spec", run.sample.index, broken.empty() ? "passes" : "FAILS");
   for (const std::string& b : broken) std::printf(" %s", b.c_str());

@@ -11,13 +11,38 @@
 
 namespace pneumo::validate::detail {
 
-std::string PngPreamble() {
-  return "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-         "  set terminal pngcairo size 1000,560 enhanced font 'Sans,11'\n"
-         "} else {\n"
-         "  set terminal png size 1000,560\n"
-         "}\n"
-         "set grid\nset key top right\n";
+std::string ScriptPreamble() {
+  return "if (!exists('png_scale')) png_scale = 1.0\n";
+}
+
+std::string Figure(const std::string& name, int width, int height, const std::string& body) {
+  const std::string size = std::to_string(width) + "*png_scale, " + std::to_string(height) + "*png_scale";
+  std::string gp = "\n# figure: " + name + "\n";
+  gp += "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+        "  set terminal pngcairo size " + size + " enhanced font 'Sans,'.sprintf('%.0f', 11*sqrt(png_scale))\n"
+        "} else {\n"
+        "  set terminal png size " + size + "\n"
+        "}\n";
+  gp += "set output " + Quoted(name + ".png") + "\nreset\nset grid\n" + body + "set output\n";
+  gp += "set terminal svg size " + std::to_string(width) + "," + std::to_string(height) +
+        " dynamic enhanced font 'Sans,11' background rgb 'white'\n";
+  gp += "set output " + Quoted(name + ".svg") + "\nreset\nset grid\n" + body + "set output\n";
+  return gp;
+}
+
+std::vector<std::string> FigureFiles(const std::vector<std::string>& names) {
+  std::vector<std::string> files;
+  for (const std::string& n : names) {
+    files.push_back(n + ".png");
+    files.push_back(n + ".svg");
+  }
+  return files;
+}
+
+std::string Quoted(std::string_view text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
 }
 
 std::string ShellQuote(const std::string& s) {
@@ -27,10 +52,10 @@ std::string ShellQuote(const std::string& s) {
 }
 
 PlotOutcome RunGnuplot(const std::string& dir, const std::string& name, const std::string& script,
-                       const std::vector<std::string>& pngs, const std::string& gnuplot) {
+                       const std::vector<std::string>& files, const std::string& gnuplot) {
   namespace fs = std::filesystem;
   model::WriteFileAtomically((fs::path(dir) / name).string(), script);
-  for (const std::string& png : pngs) fs::remove(fs::path(dir) / png);
+  for (const std::string& file : files) fs::remove(fs::path(dir) / file);
   const std::string command = "cd " + ShellQuote(dir) + " && " + ShellQuote(gnuplot) + " " +
                               ShellQuote(name) + " > gnuplot.log 2>&1";
   const int status = std::system(command.c_str());
@@ -51,10 +76,10 @@ PlotOutcome RunGnuplot(const std::string& dir, const std::string& name, const st
                               : "gnuplot failed (exit " + std::to_string(code) + "): " + log;
     return out;
   }
-  for (const std::string& png : pngs) {
+  for (const std::string& file : files) {
     std::error_code ec;
-    if (!fs::exists(fs::path(dir) / png, ec) || fs::file_size(fs::path(dir) / png, ec) == 0) {
-      out.message = "gnuplot ran but did not write " + png + " (see gnuplot.log)";
+    if (!fs::exists(fs::path(dir) / file, ec) || fs::file_size(fs::path(dir) / file, ec) == 0) {
+      out.message = "gnuplot ran but did not write " + file + " (see gnuplot.log)";
       return out;
     }
   }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "gnuplot.hpp"
+#include "report_figures.hpp"
 #include "pneumo/model/atomic_file.hpp"
 #include "pneumo/model/certificate_block.hpp"
 #include "pneumo/model/log_io.hpp"
@@ -37,6 +38,9 @@ std::string Cell(std::string_view text) {
   for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
   return out;
 }
+
+// The control figure's second panel: about 60 samples at 4 ms, each switch of u a visible step.
+constexpr double kZoomLength_s = 0.25;
 
 std::string Path(const std::string& dir, const std::string& name) {
   return (fs::path(dir) / name).string();
@@ -156,25 +160,6 @@ std::string HistogramDat(const std::vector<double>& values, bool* log_x) {
   return out;
 }
 
-std::string TimePlots(const std::string& png_error, const std::string& png_control,
-                      const std::string& title, const std::vector<std::string>& error_curves,
-                      const std::vector<std::string>& control_curves) {
-  std::string gp = detail::PngPreamble();
-  gp += "set key below horizontal\n";  // five curves: below the plot, none is clipped
-  gp += "set output '" + png_error + "'\n";
-  gp += "set title \"" + title + ": tracking error (cf. the paper's fig. 4 and 6)\"\n";
-  gp += "set xlabel 't [s]'\nset ylabel 'y - y_{ref} [mm]'\nset y2label 'y_{ref} [mm]'\n"
-        "set y2tics\nset ytics nomirror\n";
-  gp += "plot " + Join(error_curves, ", \\\n     ") + "\n";
-  gp += "unset y2tics\nunset y2label\nset ytics mirror\n";
-  gp += "set output '" + png_control + "'\n";
-  gp += "set title \"" + title + ": control input (cf. the paper's fig. 5)\"\n";
-  gp += "set ylabel 'u [V]'\n";
-  gp += "plot " + Join(control_curves, ", \\\n     ") + "\n";
-  gp += "set key top right\n";
-  return gp;
-}
-
 }  // namespace
 
 ReportOutcome WriteReport(const std::string& dir, const ValidationResult& r, const Spec& spec,
@@ -218,64 +203,47 @@ ReportOutcome WriteReport(const std::string& dir, const ValidationResult& r, con
   model::WriteFileAtomically(Path(dir, "hist_max_error.dat"), HistogramDat(max_error_mm, &log_error));
   model::WriteFileAtomically(Path(dir, "hist_chattering.dat"), HistogramDat(vibration_mm_s, &log_vibration));
 
-  const std::string kept = F("%zu runs kept", r.monte_carlo.traces.size());
-  std::vector<std::string> e_curves, u_curves;
+  const detail::Window zoom = detail::MostSwitchingWindow(nominal.t_s, nominal.u_V, kZoomLength_s);
+  detail::TimeFigureInput time;
+  time.title = F("%s, %zu runs on the %s plant", options.gains_path.c_str(), runs.size(),
+                 ToString(sc.plant).c_str());
+  time.runs.push_back({"nominal.dat", "lw 1.5 lc rgb '#1a7f37'", "nominal (sample 0)"});
+  time.runs.push_back({"worst.dat", "lw 1.2 lc rgb '#c0392b'", F("worst sample (%zu)", worst_index)});
+  if (r.worst_case) time.runs.push_back({"worst_case.dat", "lw 1.2 dt 2 lc rgb '#8e44ad'", "worst case found"});
   if (!r.monte_carlo.traces.empty()) {
-    e_curves.push_back("'envelope.dat' using 1:2:6 with filledcurves lc rgb '#dde6f5' title 'min-max, " + kept + "'");
-    e_curves.push_back("'' using 1:3:5 with filledcurves lc rgb '#a9bfe6' title '5-95 %'");
-    u_curves.push_back("'envelope.dat' using 1:7:11 with filledcurves lc rgb '#dde6f5' title 'min-max, " + kept + "'");
-    u_curves.push_back("'' using 1:8:10 with filledcurves lc rgb '#a9bfe6' title '5-95 %'");
+    time.envelope_dat = "envelope.dat";
+    time.envelope_title = F("%zu runs kept", r.monte_carlo.traces.size());
   }
-  e_curves.push_back("'nominal.dat' using 1:2 with lines lw 1.5 lc rgb '#1a7f37' title 'nominal (sample 0)'");
-  e_curves.push_back(F("'worst.dat' using 1:2 with lines lw 1.5 lc rgb '#c0392b' title 'worst sample (%zu)'", worst_index));
-  u_curves.push_back("'nominal.dat' using 1:3 with lines lw 1.5 lc rgb '#1a7f37' title 'nominal (sample 0)'");
-  u_curves.push_back(F("'worst.dat' using 1:3 with lines lw 1.2 lc rgb '#c0392b' title 'worst sample (%zu)'", worst_index));
-  if (r.worst_case) {
-    e_curves.push_back("'worst_case.dat' using 1:2 with lines lw 1.2 dt 2 lc rgb '#8e44ad' title 'worst case found'");
-    u_curves.push_back("'worst_case.dat' using 1:3 with lines lw 1 dt 2 lc rgb '#8e44ad' title 'worst case found'");
-  }
-  e_curves.push_back("'nominal.dat' using 1:4 axes x1y2 with lines lc rgb '#999999' dt 3 title 'y_{ref} (right axis)'");
-
-  std::string gp = TimePlots("error_vs_time.png", "control_vs_time.png",
-                             F("%zu runs on the %s plant", runs.size(), ToString(sc.plant).c_str()),
-                             e_curves, u_curves);
-  const auto limit_line = [](const Rule* rule, double scale) {
-    return rule ? F("set arrow 1 from %.6g, graph 0 to %.6g, graph 1 nohead lw 2 lc rgb '#c0392b'\n"
-                    "set label 1 'spec limit' at %.6g, graph 0.95 right offset -0.5,0 tc rgb '#c0392b'\n",
-                    *rule->max * scale, *rule->max * scale, *rule->max * scale)
-                : std::string();
+  time.u_max_V = sc.gains.controller.u_max_V;
+  time.zoom_from_s = zoom.from_s;
+  time.zoom_to_s = zoom.to_s;
+  std::string gp = detail::ScriptPreamble() +
+                   detail::TimeFigures(time, "position_vs_time", "error_vs_time", "control_vs_time");
+  const auto limit_of = [&](const char* metric, double scale, const char* unit) {
+    const Rule* rule = RuleOn(spec, metric);
+    return rule ? std::optional<detail::LimitLine>(detail::LimitLine{*rule->max * scale, unit}) : std::nullopt;
   };
-  const auto histogram = [&](const char* png, const char* title, const char* xlabel,
-                              const char* dat, const Rule* rule, double scale, bool log_x) {
-    std::string h = F("set output '%s'\nset title '%s%s'\nset xlabel '%s'\nset ylabel 'runs'\n"
-                      "set style fill solid 0.7 border -1\n",
-                      png, title, log_x ? " (log axis: outliers)" : "", xlabel);
-    h += log_x ? "set logscale x\n" : "unset logscale x\n";
-    h += limit_line(rule, scale);
-    h += F("plot '%s' using 1:2:3 with boxes lc rgb '#4a76c9' notitle\n", dat);
-    h += "unset arrow 1\nunset label 1\nunset logscale x\n";
-    return h;
-  };
-  gp += histogram("hist_max_error.png", "max |y - y_{ref}| over the runs", "max |e| [mm]",
-                  "hist_max_error.dat", RuleOn(spec, "max_error_m"), 1e3, log_error);
-  gp += histogram("hist_chattering.png", "chattering: vibration of the carriage above 10 Hz",
-                  "RMS of v - v_{ref} above 10 Hz [mm/s]", "hist_chattering.dat",
-                  RuleOn(spec, "vibration_rms_m_s"), 1e3, log_vibration);
-  gp += "set style fill empty\n";
-  gp += "set output 'max_error_vs_mass.png'\nset title 'max |e| of each run against its true mass'\n"
-        "set xlabel 'true mass [kg]'\nset ylabel 'max |e| [mm]'\n";
-  if (const Rule* rule = RuleOn(spec, "max_error_m"))
-    gp += F("set arrow 2 from graph 0, first %.6g to graph 1, first %.6g nohead lw 2 lc rgb '#c0392b'\n",
-            *rule->max * 1e3, *rule->max * 1e3);
-  gp += "plot 'runs.dat' using 2:($6 == 1 ? $3 : 1/0) with points pt 7 ps 0.5 lc rgb '#4a76c9' title 'passes', \\\n"
-        "     '' using 2:($6 == 0 ? $3 : 1/0) with points pt 7 ps 0.7 lc rgb '#c0392b' title 'fails'\n";
-  const std::vector<std::string> pngs = {"error_vs_time.png", "control_vs_time.png",
-                                         "hist_max_error.png", "hist_chattering.png",
-                                         "max_error_vs_mass.png"};
-  const detail::PlotOutcome plot = detail::RunGnuplot(dir, "plots.gp", gp, pngs, options.gnuplot);
+  const std::string of_runs = F("%s: %zu runs on the %s plant", options.gains_path.c_str(), runs.size(),
+                                ToString(sc.plant).c_str());
+  gp += detail::Figure("hist_max_error", 1000, 560,
+                       detail::HistogramFigure({"hist_max_error.dat", of_runs + ", max tracking error of each run",
+                                                "max |y - y_{ref}| over the run [mm]", max_error_mm,
+                                                limit_of("max_error_m", 1e3, "mm"), log_error}));
+  gp += detail::Figure("hist_chattering", 1000, 560,
+                       detail::HistogramFigure({"hist_chattering.dat", of_runs + ", chattering of each run",
+                                                "RMS of v - v_{ref} above 10 Hz [mm/s]", vibration_mm_s,
+                                                limit_of("vibration_rms_m_s", 1e3, "mm/s"), log_vibration}));
+  gp += detail::Figure("max_error_vs_mass", 1000, 560,
+                       detail::ErrorMassFigure(of_runs + ", max tracking error against the true mass",
+                                               max_error_mm, limit_of("max_error_m", 1e3, "mm")));
+  const std::vector<std::string> figures = {"position_vs_time", "error_vs_time", "control_vs_time",
+                                            "hist_max_error", "hist_chattering", "max_error_vs_mass"};
+  const detail::PlotOutcome plot =
+      detail::RunGnuplot(dir, "plots.gp", gp, detail::FigureFiles(figures), options.gnuplot);
   out.plots_ok = plot.ok;
   out.plot_message = plot.message;
-  if (plot.ok) out.pngs = pngs;
+  if (plot.ok)
+    for (const std::string& f : figures) out.pngs.push_back(f + ".png"), out.svgs.push_back(f + ".svg");
 
   // The Markdown.
   const Verdict& v = r.verdict;
@@ -384,12 +352,17 @@ ReportOutcome WriteReport(const std::string& dir, const ValidationResult& r, con
   }
   md << "## Plots\n\n";
   if (plot.ok) {
-    md << "Tracking error and control input against time: the nominal sample, the worst sample"
+    md << "Position, tracking error and control input against time: the nominal sample, the worst sample"
        << (r.worst_case ? ", the worst case found" : "") << ", and envelopes over the first "
-       << r.monte_carlo.traces.size() << " runs.\n\n"
-       << "![tracking error](error_vs_time.png)\n\n![control input](control_vs_time.png)\n\n"
-       << "![max error histogram](hist_max_error.png)\n\n![chattering histogram](hist_chattering.png)\n\n"
-       << "![max error against mass](max_error_vs_mass.png)\n";
+       << r.monte_carlo.traces.size() << " runs. The control figure's second panel zooms on the "
+       << F("%.2f s", zoom.to_s - zoom.from_s) << " where the nominal u varies most. Each figure is also an SVG"
+       << " (same name, `.svg`).\n\n";
+    const std::vector<std::pair<const char*, const char*>> shown = {
+        {"position and reference", "position_vs_time"}, {"tracking error", "error_vs_time"},
+        {"control input", "control_vs_time"}, {"max error histogram", "hist_max_error"},
+        {"chattering histogram", "hist_chattering"}, {"max error against mass", "max_error_vs_mass"}};
+    for (const auto& [alt, name] : shown)
+      md << "![" << alt << "](" << name << ".png) ([SVG](" << name << ".svg))\n\n";
   } else {
     md << "None: " << plot.message << ".\n";
   }
@@ -408,19 +381,23 @@ ReportOutcome WriteReplay(const std::string& dir, const Scenario& scenario, cons
             ToString(scenario.plant) + " plant)";
   model::WriteLog(Path(dir, stem + ".csv"), log);
   model::WriteFileAtomically(Path(dir, stem + ".dat"), TraceDat(trace));
-  const std::string dat = "'" + stem + ".dat'";
-  const std::string gp = TimePlots(
-      stem + "_error.png", stem + "_control.png",
-      F("sample %zu (%s), %.1f kg", run.sample.index, ToString(run.sample.kind).c_str(),
-        TrueMass_kg(scenario, run.sample.perturbation)),
-      {dat + " using 1:2 with lines lw 1.5 lc rgb '#c0392b' title 'y - y_{ref}'",
-       dat + " using 1:4 axes x1y2 with lines lc rgb '#999999' dt 3 title 'y_{ref} (right axis)'"},
-      {dat + " using 1:3 with lines lw 1.2 lc rgb '#1f4e99' title 'u'"});
-  const std::vector<std::string> pngs = {stem + "_error.png", stem + "_control.png"};
-  const detail::PlotOutcome plot = detail::RunGnuplot(dir, stem + ".gp", gp, pngs, options.gnuplot);
+  const detail::Window zoom = detail::MostSwitchingWindow(trace.t_s, trace.u_V, kZoomLength_s);
+  detail::TimeFigureInput time;
+  time.title = F("%s, sample %zu (%s, %.1f kg, %s plant)", options.gains_path.c_str(), run.sample.index,
+                 ToString(run.sample.kind).c_str(), TrueMass_kg(scenario, run.sample.perturbation),
+                 ToString(scenario.plant).c_str());
+  time.runs.push_back({stem + ".dat", "lw 1.5 lc rgb '#1f4e99'", F("sample %zu", run.sample.index)});
+  time.u_max_V = scenario.gains.controller.u_max_V;
+  time.zoom_from_s = zoom.from_s;
+  time.zoom_to_s = zoom.to_s;
+  const std::vector<std::string> figures = {stem + "_position", stem + "_error", stem + "_control"};
+  const std::string gp = detail::ScriptPreamble() + detail::TimeFigures(time, figures[0], figures[1], figures[2]);
+  const detail::PlotOutcome plot =
+      detail::RunGnuplot(dir, stem + ".gp", gp, detail::FigureFiles(figures), options.gnuplot);
   out.plots_ok = plot.ok;
   out.plot_message = plot.message;
-  if (plot.ok) out.pngs = pngs;
+  if (plot.ok)
+    for (const std::string& f : figures) out.pngs.push_back(f + ".png"), out.svgs.push_back(f + ".svg");
   out.markdown_path = Path(dir, stem + ".md");
   std::ostringstream md;
   const bool pass = Passes(spec, run.result);
@@ -438,7 +415,8 @@ ReportOutcome WriteReplay(const std::string& dir, const Scenario& scenario, cons
        << info.display_unit << " |\n";
   md << "\nTime series: `" << stem << ".csv` (pneumo.log/1, what the controller measured, with y_ref)"
      << " and `" << stem << ".dat` (with the true position).\n\n";
-  if (plot.ok) md << "![error](" << pngs[0] << ")\n\n![control](" << pngs[1] << ")\n";
+  if (plot.ok)
+    for (const std::string& f : figures) md << "![" << f << "](" << f << ".png) ([SVG](" << f << ".svg))\n\n";
   model::WriteFileAtomically(out.markdown_path, md.str());
   return out;
 }
