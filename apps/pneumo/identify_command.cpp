@@ -89,7 +89,7 @@ int RunIdentify(const IdentifyArgs& args) {
   // The plots first (several files, and gnuplot may fail), then the model and the box together.
   std::vector<std::string> plots;
   if (fitted && !args.plot_dir.empty())
-    plots = identify::WritePlots(result, logs, flows, options, args.plot_dir);
+    plots = identify::WritePlots(result, logs, flows, options, args.plot_dir, validation);
   if (result.ok()) {
     model::StagedWrites outputs;
     outputs.Add(args.output, model::ToJson(result.model).dump(2) + "\n");
@@ -175,7 +175,7 @@ Command AddIdentifyCommand(CLI::App* app) {
   cmd->add_flag("--autodiff", args->autodiff,
                 "segment Jacobians by Ceres autodiff (the reference) instead of the analytic sensitivities");
   cmd->add_option("--box-out", args->box_out, "write a data-derived pneumo.box/1");
-  cmd->add_option("--plot", args->plot_dir, "write PNG plots (gnuplot) into this directory");
+  cmd->add_option("--plot", args->plot_dir, "write figures (gnuplot, PNG and SVG) into this directory");
   cmd->add_flag("--json", args->json, "print the result as one JSON object");
   cmd->add_option("--flow-degree", args->flow_degree,
                   "degree of the flow polynomials (default 0: chosen by cross-validation)")

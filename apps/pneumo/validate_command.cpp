@@ -295,7 +295,7 @@ Command AddValidateCommand(CLI::App* app) {
       ->check(CLI::Range(0, 256));
   auto* sampling = cmd->add_option("--sampling", args->sampling, "random samples: lhs (Latin hypercube) or uniform")
       ->check(CLI::IsMember({"lhs", "uniform"}));
-  cmd->add_option("--report", args->report_dir, "directory for report.md and the PNG plots (or the replay's files)");
+  cmd->add_option("--report", args->report_dir, "directory for report.md and the figures, PNG and SVG (or the replay's files)");
   cmd->add_option("--junit", args->junit_path, "write JUnit XML: one test case per rule");
   cmd->add_option("--replay", args->replay, "rerun sample K alone; writes its time series and plots")->check(NotNegative());
   cmd->add_option("--falsify", args->falsify, "worst-case search over the box with this many simulations")->check(NotNegative())

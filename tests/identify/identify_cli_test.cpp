@@ -70,15 +70,17 @@ TEST(IdentifyCommand, WritesAModelThatReadsBackWithFitAndProvenance) {
   EXPECT_GT(box.mass_rel, 0.0);
 }
 
-// --json prints one object (nothing else on stdout) and --plot DIR writes the figures:
-// measured vs model pressures and residuals per log, the flow characteristic of each chamber.
-TEST(IdentifyCommand, JsonIsOneObjectAndPlotWritesThePngs) {
+// --json prints one object (nothing else on stdout) and --plot DIR writes the figures, each as
+// PNG and SVG: measured vs model pressures and residuals per fitted and per held-out log, the
+// flow characteristic of each chamber; the logs' names in the titles are plain text.
+TEST(IdentifyCommand, JsonIsOneObjectAndPlotWritesTheFigures) {
   const auto dir = TempDir();
   const std::string plots = (dir / "plots").string();
   // The subshell keeps stderr (progress) out of what is parsed.
   const Output r = RunCommand("(" + kPneumo + " identify " + kData + "/logs/tracking_17kg.csv --initial " +
                               kData + "/nominal_model.json --flow " + kData + "/flow_bench_P.csv " +
-                              kData + "/flow_bench_N.csv --json --plot " + plots + " -o " +
+                              kData + "/flow_bench_N.csv --validate-on " + kData +
+                              "/logs/tracking_47kg_validation.csv --json --plot " + plots + " -o " +
                               (dir / "model.json").string() + " 2>/dev/null)");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const nlohmann::json j = nlohmann::json::parse(r.out);  // throws unless stdout is one object
@@ -86,13 +88,33 @@ TEST(IdentifyCommand, JsonIsOneObjectAndPlotWritesThePngs) {
   EXPECT_EQ(j.at("fit").at("logs").size(), 1u);
   EXPECT_TRUE(j.at("box").contains("psi_rel"));
   std::vector<std::string> names;
-  for (const auto& png : j.at("plots")) {
-    const std::filesystem::path path = png.get<std::string>();
+  for (const auto& file : j.at("plots")) {
+    const std::filesystem::path path = file.get<std::string>();
     EXPECT_GT(std::filesystem::file_size(path), 5000u) << path;
+    if (path.extension() == ".svg") {
+      EXPECT_THAT(ReadText(path), HasSubstr("<svg")) << path;
+    }
     names.push_back(path.filename().string());
   }
-  EXPECT_THAT(names, ::testing::UnorderedElementsAre("log1_pressures.png", "log1_residuals.png",
-                                                     "flow_P.png", "flow_N.png"));
+  std::vector<std::string> expected;
+  for (const char* figure : {"log1_pressures", "log1_residuals", "heldout1_pressures", "heldout1_residuals",
+                             "flow_P", "flow_N"})
+    for (const char* ext : {".png", ".svg"}) expected.push_back(figure + std::string(ext));
+  EXPECT_THAT(names, ::testing::UnorderedElementsAreArray(expected));
+  // gnuplot's enhanced text would make "k" of tracking_17kg a subscript: titles naming a log are
+  // noenhanced, in both renderings; the held-out log is named as such.
+  for (const auto& [script, log] : {std::pair{"log1_pressures.gp", "tracking_17kg.csv"},
+                                    {"log1_residuals.gp", "tracking_17kg.csv"},
+                                    {"heldout1_pressures.gp", "tracking_47kg_validation.csv (held out)"}}) {
+    std::istringstream in(ReadText(std::filesystem::path(plots) / script));
+    int named = 0;
+    for (std::string line; std::getline(in, line);)
+      if (line.find(log) != std::string::npos) {
+        ++named;
+        EXPECT_THAT(line, HasSubstr("noenhanced")) << script;
+      }
+    EXPECT_EQ(named, 2) << script;
+  }
 }
 
 TEST(IdentifyCommand, BadLogExitsTwoNamingFileAndLine) {

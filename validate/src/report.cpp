@@ -217,6 +217,7 @@ ReportOutcome WriteReport(const std::string& dir, const ValidationResult& r, con
   time.u_max_V = sc.gains.controller.u_max_V;
   time.zoom_from_s = zoom.from_s;
   time.zoom_to_s = zoom.to_s;
+  time.duration_s = sc.trajectory.duration_s();
   std::string gp = detail::ScriptPreamble() +
                    detail::TimeFigures(time, "position_vs_time", "error_vs_time", "control_vs_time");
   const auto limit_of = [&](const char* metric, double scale, const char* unit) {
@@ -390,6 +391,7 @@ ReportOutcome WriteReplay(const std::string& dir, const Scenario& scenario, cons
   time.u_max_V = scenario.gains.controller.u_max_V;
   time.zoom_from_s = zoom.from_s;
   time.zoom_to_s = zoom.to_s;
+  time.duration_s = scenario.trajectory.duration_s();
   const std::vector<std::string> figures = {stem + "_position", stem + "_error", stem + "_control"};
   const std::string gp = detail::ScriptPreamble() + detail::TimeFigures(time, figures[0], figures[1], figures[2]);
   const detail::PlotOutcome plot =

@@ -87,7 +87,7 @@ std::string TimeFigures(const TimeFigureInput& in, const std::string& position,
   gp += Figure(position, 1000, 560,
                "set title " + PlainTitle(in.title + ": position y and reference y_ref (cf. the paper's fig. 2)",
                                          "(at this scale y covers y_ref: the tracking error is its own figure)") +
-                   "\nset xlabel 't [s]'\nset ylabel 'position [mm]'\nset key below horizontal\n"
+                   "\nset xlabel 't [s]'\nset ylabel 'position [mm]'\nset key below horizontal\nset bmargin 6\n"
                    "plot " + JoinCurves(p_curves) + "\n");
 
   // Tracking error, the reference on the right axis to show where the moves are.
@@ -109,7 +109,7 @@ std::string TimeFigures(const TimeFigureInput& in, const std::string& position,
   gp += Figure(error, 1000, 560,
                "set title " + PlainTitle(in.title + ": tracking error y - y_ref (cf. the paper's fig. 4 and 6)") +
                    "\nset xlabel 't [s]'\nset ylabel 'y - y_{ref} [mm]'\nset y2label 'y_{ref} [mm]'\n"
-                   "set y2tics\nset ytics nomirror\nset key below horizontal\n"
+                   "set y2tics\nset ytics nomirror\nset key below horizontal\nset bmargin 7\n"
                    "plot " + JoinCurves(e_curves) + "\n");
 
   // Control input: the whole run with its +-u_max lines and the zoomed stretch marked, then the
@@ -117,19 +117,24 @@ std::string TimeFigures(const TimeFigureInput& in, const std::string& position,
   const double U = in.u_max_V;
   std::string c = "set multiplot layout 2,1 title " +
                   PlainTitle(in.title + ": control input u (cf. the paper's fig. 5)") + "\n";
-  c += "set xlabel 't [s]'\nset ylabel 'u [V]'\n";
+  c += "set ylabel 'u [V]'\n";  // t [s] under the second panel only: the key is under the first
   c += F("set yrange [%.6g:%.6g]\n", -1.2 * U, 1.2 * U);
   c += F("set arrow 1 from graph 0, first %.6g to graph 1, first %.6g nohead dt 2 lw 1.5 lc rgb '#000000' front\n", U, U);
   c += F("set arrow 2 from graph 0, first %.6g to graph 1, first %.6g nohead dt 2 lw 1.5 lc rgb '#000000' front\n", -U, -U);
   c += F("set label 1 '+u_{max} = %.4g V' at graph 0.005, first %.6g offset 0,0.9 front\n", U, U);
-  c += F("set label 2 '-u_{max}' at graph 0.005, first %.6g offset 0,-0.9 front\n", -U);
+  c += F("set label 2 '-u_{max}' at graph 0.005, first %.6g offset 0,0.9 front\n", -U);
   c += F("set object 1 rect from %.6g, graph 0 to %.6g, graph 1 behind fc rgb '#f6e3bd' fs solid noborder\n",
          in.zoom_from_s, in.zoom_to_s);
-  c += F("set label 3 'zoomed below' at %.6g, graph 0.06 offset 0.5,0 tc rgb '#8a6d1f'\n", in.zoom_to_s);
+  // Beside the marked stretch, on the side with room.
+  if (in.zoom_to_s < 0.8 * in.duration_s)
+    c += F("set label 3 'zoomed below' at %.6g, graph 0.06 offset 0.5,0 tc rgb '#8a6d1f'\n", in.zoom_to_s);
+  else
+    c += F("set label 3 'zoomed below' at %.6g, graph 0.06 right offset -0.5,0 tc rgb '#8a6d1f'\n", in.zoom_from_s);
   c += "set key below horizontal\n";
+  c += F("set xrange [0:%.6g]\n", in.duration_s);
   c += "set title 'the whole run'\n";
   c += "plot " + JoinCurves(u_curves) + "\n";
-  c += "unset object 1\nunset label 3\nset key off\n";
+  c += "unset object 1\nunset label 3\nset key off\nset xlabel 't [s]'\n";
   c += F("set title 't = %.3f-%.3f s, where u switches most (one step per sample)'\n", in.zoom_from_s, in.zoom_to_s);
   c += F("set xrange [%.6g:%.6g]\n", in.zoom_from_s, in.zoom_to_s);
   std::vector<std::string> z_curves;
@@ -177,7 +182,7 @@ std::string ErrorMassFigure(const std::string& title, const std::vector<double>&
   const AxisRange y = RangeWithLimit(*lo_it, hi, limit, /*log_axis=*/false);
   const bool any_failing = limit && hi > limit->value;
   std::string s = "set title " + PlainTitle(title, limit ? MarginText(max_error_mm, *limit) : "no spec limit") + "\n";
-  s += "set xlabel 'true mass [kg]'\nset ylabel 'max |y - y_{ref}| [mm]'\nset key below horizontal\n";
+  s += "set xlabel 'true mass [kg]'\nset ylabel 'max |y - y_{ref}| [mm]'\nset key below horizontal\nset bmargin 6\n";
   s += F("set yrange [%.6g:%.6g]\n", y.lo, y.hi);
   if (limit) {
     s += F("set arrow 1 from graph 0, first %.6g to graph 1, first %.6g nohead lw 2 lc rgb %s front\n",

@@ -24,6 +24,7 @@ struct TimeFigureInput {
   std::string envelope_title;     // key entry of the min-max band
   double u_max_V{};
   double zoom_from_s{}, zoom_to_s{};  // the stretch of the control figure's second panel
+  double duration_s{};
 };
 
 // Bodies of three figures named `position`, `error` and `control` (Figure() from gnuplot.hpp).
