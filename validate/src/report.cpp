@@ -236,7 +236,8 @@ ReportOutcome WriteReport(const std::string& dir, const ValidationResult& r, con
                                                 limit_of("vibration_rms_m_s", 1e3, "mm/s"), log_vibration}));
   gp += detail::Figure("max_error_vs_mass", 1000, 560,
                        detail::ErrorMassFigure(of_runs + ", max tracking error against the true mass",
-                                               max_error_mm, limit_of("max_error_m", 1e3, "mm")));
+                                               max_error_mm, limit_of("max_error_m", 1e3, "mm"),
+                                               r.verdict.failures > 0));
   const std::vector<std::string> figures = {"position_vs_time", "error_vs_time", "control_vs_time",
                                             "hist_max_error", "hist_chattering", "max_error_vs_mass"};
   const detail::PlotOutcome plot =

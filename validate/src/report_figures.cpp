@@ -121,15 +121,15 @@ std::string TimeFigures(const TimeFigureInput& in, const std::string& position,
   c += F("set yrange [%.6g:%.6g]\n", -1.2 * U, 1.2 * U);
   c += F("set arrow 1 from graph 0, first %.6g to graph 1, first %.6g nohead dt 2 lw 1.5 lc rgb '#000000' front\n", U, U);
   c += F("set arrow 2 from graph 0, first %.6g to graph 1, first %.6g nohead dt 2 lw 1.5 lc rgb '#000000' front\n", -U, -U);
-  c += F("set label 1 '+u_{max} = %.4g V' at graph 0.005, first %.6g offset 0,0.9 front\n", U, U);
+  c += F("set label 1 '+u_{max} = %.4g V' at graph 0.005, first %.6g offset 0,-0.9 front\n", U, U);
   c += F("set label 2 '-u_{max}' at graph 0.005, first %.6g offset 0,0.9 front\n", -U);
   c += F("set object 1 rect from %.6g, graph 0 to %.6g, graph 1 behind fc rgb '#f6e3bd' fs solid noborder\n",
          in.zoom_from_s, in.zoom_to_s);
-  // Beside the marked stretch, on the side with room.
+  // Beside the marked stretch, on the side with room, between the data and +u_max.
   if (in.zoom_to_s < 0.8 * in.duration_s)
-    c += F("set label 3 'zoomed below' at %.6g, graph 0.06 offset 0.5,0 tc rgb '#8a6d1f'\n", in.zoom_to_s);
+    c += F("set label 3 'zoomed below' at %.6g, graph 0.8 offset 0.5,0 tc rgb '#8a6d1f'\n", in.zoom_to_s);
   else
-    c += F("set label 3 'zoomed below' at %.6g, graph 0.06 right offset -0.5,0 tc rgb '#8a6d1f'\n", in.zoom_from_s);
+    c += F("set label 3 'zoomed below' at %.6g, graph 0.8 right offset -0.5,0 tc rgb '#8a6d1f'\n", in.zoom_from_s);
   c += "set key below horizontal\n";
   c += F("set xrange [0:%.6g]\n", in.duration_s);
   c += "set title 'the whole run'\n";
@@ -152,7 +152,8 @@ std::string HistogramFigure(const HistogramInput& in) {
                                             in.limit ? MarginText(in.values, *in.limit) : "no spec limit") + "\n";
   h += "set xlabel '" + in.xlabel + "'\nset ylabel 'runs'\nset style fill solid 0.7 border -1\n";
   if (in.log_x) h += "set logscale x\n";
-  h += F("set xrange [%.6g:%.6g]\nset yrange [0:*]\n", x.lo, x.hi);
+  // Room above the tallest bar for the limit's label.
+  h += F("set xrange [%.6g:%.6g]\nset yrange [0:*]\nset offsets 0, 0, graph 0.12, 0\n", x.lo, x.hi);
   if (in.limit) {
     const double L = in.limit->value;
     h += F("set arrow 1 from %.6g, graph 0 to %.6g, graph 1 nohead lw 2 lc rgb %s front\n", L, L, kLimitColour);
@@ -176,11 +177,10 @@ std::string HistogramFigure(const HistogramInput& in) {
 }
 
 std::string ErrorMassFigure(const std::string& title, const std::vector<double>& max_error_mm,
-                            const std::optional<LimitLine>& limit) {
+                            const std::optional<LimitLine>& limit, bool any_failing) {
   const auto [lo_it, hi_it] = std::minmax_element(max_error_mm.begin(), max_error_mm.end());
   const double hi = *hi_it;
   const AxisRange y = RangeWithLimit(*lo_it, hi, limit, /*log_axis=*/false);
-  const bool any_failing = limit && hi > limit->value;
   std::string s = "set title " + PlainTitle(title, limit ? MarginText(max_error_mm, *limit) : "no spec limit") + "\n";
   s += "set xlabel 'true mass [kg]'\nset ylabel 'max |y - y_{ref}| [mm]'\nset key below horizontal\nset bmargin 6\n";
   s += F("set yrange [%.6g:%.6g]\n", y.lo, y.hi);
@@ -197,7 +197,7 @@ std::string ErrorMassFigure(const std::string& title, const std::vector<double>&
   if (hi >= 0.3 * y.hi) return s + plot;
   // The runs lie along the bottom: again on their own range, above them.
   s += "set multiplot\n" + plot;
-  s += "unset arrow 1\nunset label 1\nunset xlabel\nunset ylabel\nset key off\n";
+  s += "unset arrow 1\nunset label 1\nunset xlabel\nunset ylabel\nset key off\nset bmargin\n";
   s += "set title 'the runs on their own range'\n";
   s += "set origin 0.1,0.33\nset size 0.86,0.42\n";
   s += "set object 1 rect from screen 0.1,0.33 to screen 0.96,0.75 behind fc rgb 'white' fs solid 1.0 "

@@ -68,7 +68,8 @@ std::string HistogramFigure(const HistogramInput& in);
 
 // max |e| of each run (runs.dat: column 2 mass, 3 max |e| [mm], 6 pass) against its true mass, the
 // limit on scale, an inset on the runs' own range when they would fill under 30 % of the axis.
+// `any_failing`: some run breaks a rule (any rule: those are marked apart).
 std::string ErrorMassFigure(const std::string& title, const std::vector<double>& max_error_mm,
-                            const std::optional<LimitLine>& limit);
+                            const std::optional<LimitLine>& limit, bool any_failing);
 
 }  // namespace pneumo::validate::detail
