@@ -138,7 +138,8 @@ void WriteLogFigures(const std::filesystem::path& dir, const std::string& stem, 
   WriteFigure(dir, stem + "_pressures", 1100, 820, p, written);
 
   std::string r = "set title " + Quoted(log.name + " (" + role + "): residuals, model - measured") + " noenhanced\n";
-  r += "set xlabel 't [s]'\nset ylabel 'model - measured [bar]'\nset key below horizontal\nset bmargin 6\n";
+  r += "set xlabel 't [s]'\nset ylabel 'model - measured [bar]'\nset key below horizontal\nset bmargin 6\n";  if (!tr.t_s.empty()) r += "set xrange [" + Fixed(tr.t_s.front(), 4) + ":" + Fixed(tr.t_s.back(), 4) + "]\n";
+
   r += "plot " + data + " u 1:($3-$2) w l lc rgb '#1f4e99' t 'p_P', " + data +
        " u 1:($5-$4) w l lc rgb '#a04a00' t 'p_N'\n";
   WriteFigure(dir, stem + "_residuals", 1100, 560, r, written);
