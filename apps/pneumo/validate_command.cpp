@@ -204,7 +204,8 @@ int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec
   validate::ReportOptions ro{args.gains_path, box_source, args.command_line, "", "gnuplot"};
   const validate::ReportOutcome out = validate::WriteReplay(replay_dir, scenario, spec, run, trace, ro);
   std::printf("wrote %s (%s)\n", out.markdown_path.c_str(),
-              out.plots_ok ? "time series and 2 plots" : ("no plots: " + out.plot_message).c_str());
+              out.plots_ok ? ("time series and " + std::to_string(out.pngs.size()) + " plots").c_str()
+                           : ("no plots: " + out.plot_message).c_str());
   const auto broken = validate::BrokenRules(spec, run.result);
   std::printf("sample %zu %s the spec", run.sample.index, broken.empty() ? "passes" : "FAILS");
   for (const std::string& b : broken) std::printf(" %s", b.c_str());
@@ -328,7 +329,7 @@ Command AddValidateCommand(CLI::App* app) {
       ->check(CLI::Range(0, 256));
   auto* sampling = cmd->add_option("--sampling", args->sampling, "random samples: lhs (Latin hypercube) or uniform")
       ->check(CLI::IsMember({"lhs", "uniform"}));
-  cmd->add_option("--report", args->report_dir, "directory for report.md and the PNG plots (or the replay's files)");
+  cmd->add_option("--report", args->report_dir, "directory for report.md and the figures, PNG and SVG (or the replay's files)");
   cmd->add_option("--junit", args->junit_path, "write JUnit XML: one test case per rule");
   cmd->add_option("--replay", args->replay, "rerun sample K alone; writes its time series and plots")->check(NotNegative());
   cmd->add_option("--falsify", args->falsify, "worst-case search over the box with this many simulations")->check(NotNegative())
