@@ -1,0 +1,104 @@
+#include "arguments.hpp"
+
+#include <atomic>
+#include <cstdio>
+#include <iostream>
+#include <random>
+
+
+#include "csv_dicts.hpp"
+#include "json_convert.hpp"
+#include "pneumo/model/json_io.hpp"
+
+namespace py = pybind11;
+
+namespace pneumo::python {
+namespace {
+
+std::mutex& CaptureMutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
+
+bool IsPath(const py::handle& o) {
+  return py::isinstance<py::str>(o) || py::hasattr(o, "__fspath__");
+}
+
+std::string PathOf(const py::handle& o) {
+  return py::str(py::module_::import("os").attr("fspath")(o)).cast<std::string>();
+}
+
+std::string NameOf(const py::handle& o, const std::string& what) { return IsPath(o) ? PathOf(o) : what; }
+
+model::Model ModelArg(const py::handle& o, const std::string& what) {
+  return IsPath(o) ? model::ReadModel(PathOf(o)) : model::ModelFromJson(FromPython(o, what), what);
+}
+model::UncertaintyBox BoxArg(const py::handle& o, const std::string& what) {
+  return IsPath(o) ? model::ReadBox(PathOf(o)) : model::BoxFromJson(FromPython(o, what), what);
+}
+model::Gains GainsArg(const py::handle& o, const std::string& what) {
+  return IsPath(o) ? model::ReadGains(PathOf(o)) : model::GainsFromJson(FromPython(o, what), what);
+}
+model::Trajectory TrajectoryArg(const py::handle& o, const std::string& what) {
+  return IsPath(o) ? model::ReadTrajectory(PathOf(o))
+                   : model::TrajectoryFromJson(FromPython(o, what), what);
+}
+validate::Spec SpecArg(const py::handle& o, const std::string& what) {
+  return IsPath(o) ? validate::ReadSpec(PathOf(o)) : validate::SpecFromJson(FromPython(o, what), what);
+}
+rig::RigParams RigArg(const py::handle& o, const std::string& what) {
+  return IsPath(o) ? rig::ReadRigParams(PathOf(o)) : rig::RigParamsFromJson(FromPython(o, what), what);
+}
+model::RigLog LogArg(const py::handle& o, const std::string& what) {
+  return IsPath(o) ? model::ReadLog(PathOf(o)) : LogFromDict(o, what);
+}
+model::FlowMeasurements FlowArg(const py::handle& o, const std::string& what) {
+  return IsPath(o) ? model::ReadFlow(PathOf(o)) : FlowFromDict(o, what);
+}
+
+TempDir::TempDir() {
+  static std::atomic<unsigned> counter{0};
+  std::random_device entropy;
+  const auto base = std::filesystem::temp_directory_path();
+  for (int attempt = 0;; ++attempt) {
+    path_ = base / ("pneumo-python-" + std::to_string(entropy()) + "-" + std::to_string(counter++));
+    if (std::filesystem::create_directory(path_)) return;
+    if (attempt > 100) throw std::runtime_error("cannot create a temporary directory in " + base.string());
+  }
+}
+
+TempDir::~TempDir() {
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
+}
+
+std::string JsonFileArg(const py::handle& o, const std::string& what, JsonKind kind,
+                        const TempDir& dir, const std::string& name) {
+  if (IsPath(o)) return PathOf(o);
+  const std::string path = dir.File(name);
+  switch (kind) {
+    case JsonKind::kModel: model::WriteModel(path, ModelArg(o, what)); break;
+    case JsonKind::kBox: model::WriteBox(path, BoxArg(o, what)); break;
+    case JsonKind::kGains: model::WriteGains(path, GainsArg(o, what)); break;
+    case JsonKind::kTrajectory: model::WriteTrajectory(path, TrajectoryArg(o, what)); break;
+    case JsonKind::kSpec: model::WriteJsonFile(path, validate::ToJson(SpecArg(o, what))); break;
+    case JsonKind::kRig: model::WriteJsonFile(path, rig::ToJson(RigArg(o, what))); break;
+  }
+  return path;
+}
+
+CaptureStdout::CaptureStdout() : lock_(CaptureMutex()), saved_(std::cout.rdbuf(out_.rdbuf())) {}
+
+CaptureStdout::~CaptureStdout() { std::cout.rdbuf(saved_); }
+
+void CheckRange(const char* name, double value, double lower, double upper) {
+  if (!(value >= lower && value <= upper)) {
+    char text[200];
+    std::snprintf(text, sizeof text, "%s must be in [%g, %g], found %g", name, lower, upper, value);
+    throw py::value_error(text);
+  }
+}
+
+}  // namespace pneumo::python

@@ -1,0 +1,103 @@
+// tune: `pneumo tune` itself (apps/pneumo/tune_command.cpp's RunTune, which builds the gains
+// file's tuning block and the `--json` output), on files: dict arguments are written to a
+// temporary directory first, and the JSON it prints is captured.
+#include <cstdio>
+#include <string>
+
+#include <pybind11/stl.h>
+
+#include "arguments.hpp"
+#include "bindings.hpp"
+#include "json_convert.hpp"
+#include "stage_commands.hpp"
+#include "pneumo/model/json_io.hpp"
+
+namespace py = pybind11;
+
+namespace pneumo::python {
+namespace {
+
+// The command as the CLI records it in the tuning block (tune_command.cpp, AddTuneCommand).
+std::string CommandLine(const apps::TuneArgs& a) {
+  std::string c = "pneumo tune " + a.model_path + " --box " + a.box_path;
+  const auto flag = [&c](const char* name, const std::string& value) {
+    if (!value.empty()) c += std::string(" ") + name + " " + value;
+  };
+  flag("--trajectory", a.trajectory_path);
+  flag("--spec", a.spec_path);
+  flag("--mass-range", a.mass_range);
+  flag("--start", a.start_path);
+  flag("--rig", a.rig_path);
+  c += " --plant " + a.plant + " --domain " + a.domain + " --budget " + std::to_string(a.budget) +
+       " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed);
+  char numbers[80];
+  std::snprintf(numbers, sizeof numbers, " --sample-time %.9g --u-max %.9g", a.sample_time_s, a.u_max_V);
+  return c + numbers + " -o " + a.output_path;
+}
+
+py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::object& trajectory,
+              const py::object& spec, const std::string& plant, const py::object& rig,
+              const std::string& mass_range, const py::object& start, std::size_t budget, std::size_t runs,
+              std::uint64_t seed, int threads, const std::string& domain, double sample_time_s,
+              double u_max_V, const py::object& output) {
+  if (plant != "model" && plant != "rig") throw py::value_error("plant must be 'model' or 'rig'");
+  if (domain != "paper" && domain != "tube") throw py::value_error("domain must be 'paper' or 'tube'");
+  CheckRange("budget", static_cast<double>(budget), 1, 1e8);
+  CheckRange("runs", static_cast<double>(runs), 1, 1e7);
+  CheckRange("threads", threads, 0, 256);
+  CheckRange("sample_time_s", sample_time_s, 1e-4, 0.1);
+  CheckRange("u_max_V", u_max_V, 0.1, 100.0);
+  const TempDir dir;
+  apps::TuneArgs a;
+  a.model_path = JsonFileArg(model_arg, "model", JsonKind::kModel, dir, "model.json");
+  a.box_path = JsonFileArg(box_arg, "box", JsonKind::kBox, dir, "box.json");
+  if (!trajectory.is_none()) a.trajectory_path = JsonFileArg(trajectory, "trajectory", JsonKind::kTrajectory, dir, "trajectory.json");
+  if (!spec.is_none()) a.spec_path = JsonFileArg(spec, "spec", JsonKind::kSpec, dir, "spec.json");
+  if (!rig.is_none()) a.rig_path = JsonFileArg(rig, "rig", JsonKind::kRig, dir, "rig.json");
+  if (!start.is_none()) a.start_path = JsonFileArg(start, "start", JsonKind::kGains, dir, "start.json");
+  a.output_path = output.is_none() ? dir.File("gains.json") : PathOf(output);
+  a.plant = plant;
+  a.domain = domain;
+  a.mass_range = mass_range;
+  a.budget = budget;
+  a.runs = runs;
+  a.seed = seed;
+  a.threads = threads;
+  a.sample_time_s = sample_time_s;
+  a.u_max_V = u_max_V;
+  a.json = true;
+  a.command_line = CommandLine(a);
+  std::string printed;
+  int exit_code = 0;
+  {
+    py::gil_scoped_release release;
+    CaptureStdout capture;
+    exit_code = apps::RunTune(a);
+    printed = capture.text();
+  }
+  nlohmann::json j = model::ParseJson(printed, "pneumo tune --json");
+  if (output.is_none()) j.erase("output");
+  j["ok"] = exit_code == 0;
+  j["gains"] = model::ToJson(model::ReadGains(a.output_path));
+  return ToPython(j);
+}
+
+}  // namespace
+
+void RegisterTune(py::module_& m) {
+  m.def("tune", &Tune, py::arg("model"), py::kw_only(), py::arg("box"), py::arg("trajectory") = py::none(),
+        py::arg("spec") = py::none(), py::arg("plant") = "model", py::arg("rig") = py::none(),
+        py::arg("mass_range") = "", py::arg("start") = py::none(), py::arg("budget") = 60000,
+        py::arg("runs") = 1000, py::arg("seed") = 1, py::arg("threads") = 0, py::arg("domain") = "tube",
+        py::arg("sample_time_s") = 0.004, py::arg("u_max_V") = 10.0, py::arg("output") = py::none(),
+        R"(Gains chosen by robust closed-loop simulation, then their proof and the full validation:
+`pneumo tune` itself, its flags as keywords with its defaults (mass_range "LO:HI" in kg; threads
+0: all cores). Files or dicts for model, box, trajectory, spec, rig and start. Progress goes to
+stderr as the CLI's. output: where the gains file goes (default: nowhere but the result).
+
+Returns `pneumo tune --json`'s dict (controller, objective, proven_box_fraction, proof_holds,
+validation_passed, validation_runs, validation_failures, tuning), "ok" (the CLI's exit 0: the
+validation passed) and "gains" (the pneumo.gains/1 dict written).)");
+}
+
+}  // namespace pneumo::python

@@ -1,0 +1,88 @@
+"""identify on the sample logs recovers the virtual rig's truth (data/rig_default.json and the
+masses the logs were recorded with, data/regenerate.sh)."""
+import json
+import os
+import unittest
+
+import numpy as np
+
+import pneumo
+from support import data, scratch
+
+LOGS = [data("logs", "tracking_17kg.csv"), data("logs", "tracking_27kg.csv")]
+HELD_OUT = data("logs", "tracking_47kg_validation.csv")
+TRUE_MASS_KG = {LOGS[0]: 17.0, LOGS[1]: 27.0, HELD_OUT: 47.0}  # regenerate.sh's --mass
+
+
+class Identify(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = scratch()
+        cls.output = os.path.join(cls.dir.name, "model.json")
+        cls.box_out = os.path.join(cls.dir.name, "box.json")
+        cls.r = pneumo.identify(LOGS, initial=data("nominal_model.json"),
+                                flows=[data("flow_bench_P.csv"), data("flow_bench_N.csv")],
+                                validate_on=[HELD_OUT], output=cls.output, box_out=cls.box_out)
+        with open(data("rig_default.json")) as f:
+            cls.rig = json.load(f)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.dir.cleanup()
+
+    def test_converges(self):
+        self.assertTrue(self.r["ok"], self.r["message"])
+        self.assertEqual(self.r["status"], "converged")
+
+    def test_masses_of_the_fitted_logs_within_2_percent(self):
+        fits = self.r["fit"]["logs"]
+        self.assertEqual([f["name"] for f in fits], LOGS)
+        for f in fits:
+            self.assertAlmostEqual(f["mass_kg"], TRUE_MASS_KG[f["name"]], delta=0.02 * TRUE_MASS_KG[f["name"]])
+
+    def test_mass_of_the_held_out_log_within_3_percent(self):
+        (f,) = self.r["fit"]["validation"]
+        self.assertEqual(f["name"], HELD_OUT)
+        self.assertAlmostEqual(f["mass_kg"], 47.0, delta=0.03 * 47.0)
+
+    def test_polytropic_k_and_coulomb_friction_of_the_rig(self):
+        m = self.r["identified_model"]
+        self.assertAlmostEqual(m["gas"]["polytropic_k"], self.rig["gas"]["polytropic_k"], delta=0.01 * 1.2)
+        coulomb = self.rig["friction"]["coulomb_N"]
+        self.assertAlmostEqual(m["mechanics"]["dry_friction_N"], coulomb, delta=0.05 * coulomb)
+
+    def test_writes_the_model_and_the_box_it_returns(self):
+        self.assertEqual(self.r["model"], self.output)
+        self.assertEqual(pneumo.read_model(self.output), self.r["identified_model"])
+        self.assertEqual(pneumo.read_box(self.box_out), self.r["box"])
+
+    def test_pressure_fit_of_the_returned_traces_agrees_with_the_reported_percent(self):
+        log = pneumo.read_log(LOGS[1])
+        trace = pneumo.simulate_pressures(self.r["identified_model"], log)
+        self.assertEqual(trace["t_s"].shape, log["t_s"].shape)
+        np.testing.assert_array_equal(trace["p_P_Pa"], log["p_P_Pa"])
+        # NRMSE fit, 100 (1 - |p - p_model| / |p - mean p|), computed here from the traces.
+        for chamber in ("P", "N"):
+            p, q = trace["p_%s_Pa" % chamber], trace["p_%s_model_Pa" % chamber]
+            fit = 100 * (1 - np.linalg.norm(p - q) / np.linalg.norm(p - p.mean()))
+            reported = self.r["fit"]["logs"][1]["p_%s_fit_percent" % chamber]
+            self.assertGreater(fit, 85.0)
+            self.assertAlmostEqual(fit, reported, delta=1.0)
+
+    def test_logs_as_dicts_give_the_same_masses(self):
+        r = pneumo.identify([pneumo.read_log(p) for p in LOGS], initial=pneumo.read_model(data("nominal_model.json")),
+                            flows=[data("flow_bench_P.csv"), data("flow_bench_N.csv")])
+        self.assertTrue(r["ok"])
+        for a, b in zip(r["fit"]["logs"], self.r["fit"]["logs"]):
+            self.assertAlmostEqual(a["mass_kg"], b["mass_kg"], delta=1e-6 * b["mass_kg"])
+        self.assertEqual(r["fit"]["logs"][0]["name"], "logs[0]")
+
+    def test_bad_options_are_refused_before_the_fit(self):
+        with self.assertRaises(ValueError):
+            pneumo.identify(LOGS, initial=data("nominal_model.json"), dead_volumes="loose")
+        with self.assertRaises(ValueError):
+            pneumo.identify(LOGS, initial=data("nominal_model.json"), threads=0)
+
+
+if __name__ == "__main__":
+    unittest.main()
