@@ -19,6 +19,7 @@
 #include "pneumo/model/flow_io.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/log_io.hpp"
+#include "pneumo/model/trajectory.hpp"
 
 namespace pneumo::apps {
 namespace {
@@ -47,6 +48,23 @@ void PrintFit(const char* title, const std::vector<identify::LogFit>& fits) {
                 f.position_fit_percent);
 }
 
+// What the data cannot tell: the uncovered regions, the widening, the experiment to run.
+void PrintCoverage(const identify::Coverage& c) {
+  if (!c.assessed) {
+    if (!c.operating.empty()) std::printf("coverage: %s\n", c.operating.c_str());
+    return;
+  }
+  std::printf("coverage of the (u, p) plane against the operating trajectory (%zu samples: %s):\n",
+              c.operating_samples, c.operating.c_str());
+  if (c.uncovered.empty())
+    std::printf("  every region that decides the fit is covered by the logs or the bench\n");
+  for (const auto& f : c.uncovered) std::printf("  warning: %s\n", f.text.c_str());
+  if (!c.widening.empty()) std::printf("  box widened: %s\n", c.widening.c_str());
+  if (!c.suggestion.empty())
+    std::printf("  suggested experiment: %s\n    (%s)\n", c.suggestion.c_str(),
+                c.suggestion_note.c_str());
+}
+
 }  // namespace
 
 void CheckIdentifyOutputs(const IdentifyArgs& args) {
@@ -69,6 +87,14 @@ int RunIdentify(const IdentifyArgs& args) {
     flows.push_back(std::move(f));
   }
   identify::IdentifyOptions options;
+  options.coverage.enabled = !args.no_coverage;
+  if (!args.trajectory_path.empty()) {
+    options.coverage.trajectory = model::ReadTrajectory(args.trajectory_path);
+    options.coverage.trajectory_name = args.trajectory_path;
+    CheckTrajectoryFits(*options.coverage.trajectory, args.trajectory_path, initial, args.initial_path);
+  }
+  if (!args.operating_gains_path.empty())
+    options.coverage.controller = model::ReadGains(args.operating_gains_path).controller;
   options.dead_volumes = args.free_dead_volumes      ? identify::DeadVolumes::kFree
                          : args.dead_volumes == "free"  ? identify::DeadVolumes::kFree
                          : args.dead_volumes == "fixed" ? identify::DeadVolumes::kFixed
@@ -128,6 +154,7 @@ int RunIdentify(const IdentifyArgs& args) {
     PrintFit("validation (held out; mass by equation error):", result.validation);
     for (const auto& c : result.correlations)
       std::printf("  correlation %s ~ %s: %.3f\n", c.a.c_str(), c.b.c_str(), c.rho);
+    PrintCoverage(result.coverage);
     const auto& b = result.box;
     std::printf("box: mass %.3f viscous %.3f dry %.3f phi %.3f psi %.3f (relative)\n", b.mass_rel,
                 b.viscous_rel, b.dry_friction_rel, b.phi_rel, b.psi_rel);
@@ -184,6 +211,15 @@ Command AddIdentifyCommand(CLI::App* app) {
   cmd->add_option("--segment-length", args->segment_length_s, "multiple-shooting segment [s], 0.01 to 100")
       ->check(FiniteRange(0.01, 100.0));
   cmd->add_option("--threads", args->threads, "solver threads")->check(CLI::Range(1, 64));
+  cmd->add_option("--trajectory", args->trajectory_path,
+                  "pneumo.trajectory/1 the gains will track, for the coverage report (default: the paper's)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--operating-gains", args->operating_gains_path,
+                  "pneumo.gains/1 whose law tracks --trajectory in the coverage's closed loop "
+                  "(default: data/gains_hand_tuned.json's settings)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--no-coverage", args->no_coverage,
+                "no coverage report and no box widening where the data do not cover the operating trajectory");
   cmd->add_option("-o,--output", args->output, "the identified pneumo.model/1")->required();
   return {cmd, [args] { return RunIdentify(*args); }};
 }

@@ -67,6 +67,7 @@ int RunPipeline(const PipelineArgs& a) {
   id.initial_path = a.initial_path;
   id.flows = a.flows;
   id.validate_on = a.validate_on;
+  id.trajectory_path = a.trajectory_path;  // the coverage report's operating trajectory
   id.box_out = box_path;
   id.output = model_path;
   if (const int rc = RunIdentify(id); rc != 0) {

@@ -25,6 +25,11 @@ struct IdentifyArgs {
   int flow_degree{0};
   double segment_length_s{0.15};
   int threads{2};
+  // Coverage: the operating trajectory (default the paper's), the gains whose law tracks it
+  // (default the hand-tuned settings), or none at all.
+  std::string trajectory_path;
+  std::string operating_gains_path;
+  bool no_coverage{false};
 };
 
 int RunIdentify(const IdentifyArgs& args);

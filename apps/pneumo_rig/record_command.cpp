@@ -22,6 +22,8 @@ struct RecordArgs {
   std::string output_path;
   double duration_s{30.0};
   double prbs_amplitude_V{1.5};
+  double dither_V{0.3};  // holds
+  double hold_ms{40.0};  // holds
   double mass_kg{0.0};  // 0: the rig file's mass
   double kp_V_per_m{rig::TrackingExperimentOptions{}.kp_V_per_m};
   double kd_V_s_per_m{rig::TrackingExperimentOptions{}.kd_V_s_per_m};
@@ -33,9 +35,13 @@ void RunRecord(const RecordArgs& args) {
       args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
   model::CheckWritable(args.output_path);  // before the experiment, not after
   if (args.mass_kg > 0.0) params.mass_kg = args.mass_kg;
-  rig::TrackingExperimentOptions options;
+  rig::TrackingExperimentOptions options =
+      args.experiment == "holds"
+          ? rig::HoldsExperiment(args.duration_s, args.dither_V, 1e-3 * args.hold_ms,
+                                 params.sample_time_s, args.seed)
+          : rig::TrackingExperimentOptions{};
   options.duration_s = args.duration_s;
-  options.prbs_amplitude_V = args.prbs_amplitude_V;
+  if (args.experiment == "tracking") options.prbs_amplitude_V = args.prbs_amplitude_V;
   options.kp_V_per_m = args.kp_V_per_m;
   options.kd_V_s_per_m = args.kd_V_s_per_m;
   options.seed = args.seed;
@@ -73,9 +79,12 @@ void AddRecordCommand(CLI::App* app) {
       "record",
       "Run a closed-loop experiment on the virtual bench and write a pneumo.log/1 CSV.\n"
       "tracking: u = sat(kp (y_ref - y) - kd v + PRBS) following random quintic moves within\n"
-      "+-0.2 m (durations 0.4-2 s, holds 0.2-1 s), all drawn from the seed; 4 ms samples.");
-  sub->add_option("--experiment", args->experiment, "Experiment to run")
-      ->check(CLI::IsMember({"tracking"}))
+      "+-0.2 m (durations 0.4-2 s, holds 0.2-1 s), all drawn from the seed; 4 ms samples.\n"
+      "holds: the same loop with a random-level dither (uniform in +-dither-V, held hold-ms)\n"
+      "instead of the PRBS and holds of 1-3 s: it visits the near-null valve flow that\n"
+      "`pneumo identify` reports uncovered.");
+  sub->add_option("--experiment", args->experiment, "Experiment to run: tracking or holds")
+      ->check(CLI::IsMember({"tracking", "holds"}))
       ->capture_default_str();
   // At most a day: the log is held in memory (21.6 million samples at 4 ms).
   sub->add_option("--duration", args->duration_s, "Duration [s], up to a day")
@@ -84,6 +93,13 @@ void AddRecordCommand(CLI::App* app) {
       ->capture_default_str();
   sub->add_option("--prbs-amplitude", args->prbs_amplitude_V, "PRBS amplitude added to u [V]")
       ->check(apps::FiniteRange(0.0, 1000.0))
+      ->capture_default_str();
+  sub->add_option("--dither-V", args->dither_V, "holds: random-level dither amplitude [V]")
+      ->check(apps::FiniteRange(0.0, 1000.0))
+      ->capture_default_str();
+  sub->add_option("--hold-ms", args->hold_ms, "holds: how long each dither level is held [ms]")
+      ->check(apps::Positive())
+      ->check(apps::FiniteRange(0.0, 1e6))
       ->capture_default_str();
   sub->add_option("--mass", args->mass_kg, "Moving mass [kg] (default: the rig file's, 27)")
       ->check(apps::Positive())
@@ -103,7 +119,8 @@ void AddRecordCommand(CLI::App* app) {
   sub->footer(
       "Example:\n"
       "  pneumo-rig record --experiment tracking --mass 17 --duration 20 --seed 2 \\\n"
-      "      -o data/logs/tracking_17kg.csv");
+      "      -o data/logs/tracking_17kg.csv\n"
+      "  pneumo-rig record --experiment holds --dither-V 0.3 --hold-ms 40 --duration 60 -o holds.csv");
   sub->callback([args] { RunRecord(*args); });
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "coverage.hpp"
 #include "dataset.hpp"
 #include "equation_error.hpp"
 #include "output_error.hpp"
@@ -161,6 +162,35 @@ PressureTrace SimulatePressures(const model::Model& m, const model::RigLog& log,
 }
 
 namespace {
+
+// What the data cannot tell, after DeriveBox (the box's derivation stays apart): the identified
+// model's nominal closed loop on the operating trajectory against the logs and the bench, and
+// the box widened where they do not cover it. Without a usable closed loop: not assessed.
+void ApplyCoverage(IdentifyResult* r, const std::vector<PreparedLog>& prepared,
+                   const std::vector<detail::BenchData>& bench, const model::Model& initial,
+                   const CoverageOptions& o) {
+  if (!o.enabled) return;
+  const model::Trajectory t =
+      o.trajectory ? *o.trajectory : model::PaperTrajectory(initial.geometry.stroke_m);
+  const std::string name = !o.trajectory_name.empty() ? o.trajectory_name
+                           : o.trajectory             ? std::string("the given trajectory")
+                                                      : std::string("the paper's trajectory");
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "the identified model in closed loop (exact sensors) tracking %s (%.3g s) with "
+                "the twisting law alpha_m %.3g, alpha_M %.3g, lambda %.3g, u_max %.3g V",
+                name.c_str(), t.duration_s(), o.controller.alpha_m, o.controller.alpha_M,
+                o.controller.lambda_per_s, o.controller.u_max_V);
+  try {
+    const auto operating = detail::OperatingPoints(r->model, t, o.controller);
+    r->coverage = detail::AssessCoverage(r->model, operating, prepared, bench, o, text);
+  } catch (const std::exception& e) {
+    r->coverage = {};
+    r->coverage.operating = std::string("not assessed: ") + e.what();
+    return;
+  }
+  r->box = detail::WidenForCoverage(r->box, &r->coverage, o);
+}
 
 // One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
 IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Model& initial,
@@ -320,6 +350,7 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
   result.box = detail::DeriveBox(result.model, prepared, bench, masses, mass_std,
                                  result.parameters[ib].std_dev, result.parameters[ib + 1].std_dev,
                                  ee, u_max);
+  ApplyCoverage(&result, prepared, bench, initial, options.coverage);
   result.breakaway_ratio = detail::BreakawayRatio(result.model, prepared, masses);
 
   // 5. Status.

@@ -1,6 +1,7 @@
 // The result as JSON: the model's `fit` block and what the CLI prints with --json.
 #include <cmath>
 
+#include "coverage.hpp"
 #include "pneumo/identify/report.hpp"
 #include "pneumo/model/json_io.hpp"
 
@@ -77,6 +78,8 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
                    {"final_cost", Number(r.final_cost)},
                    {"time_s", Number(r.solve_time_s)}};
   nlohmann::json out;
+  if (r.coverage.assessed || !r.coverage.operating.empty())
+    fit["coverage"] = detail::CoverageToJson(r.coverage);
   out["status"] = ToString(r.status);
   out["message"] = r.message;
   out["fit"] = fit;

@@ -41,6 +41,22 @@ class Prbs {
 
 }  // namespace
 
+TrackingExperimentOptions HoldsExperiment(double duration_s, double dither_V, double hold_s,
+                                          double sample_time_s, std::uint64_t seed) {
+  PNEUMO_THROW_UNLESS(hold_s > 0.0 && sample_time_s > 0.0,
+                      "HoldsExperiment: hold_s and sample_time_s must be > 0");
+  TrackingExperimentOptions o;
+  o.duration_s = duration_s;
+  o.prbs_amplitude_V = dither_V;
+  o.dither = Dither::kRandomLevel;
+  o.prbs_clock_samples = std::max(1, static_cast<int>(std::lround(hold_s / sample_time_s)));
+  o.reference.hold_min_s = 1.0;
+  o.reference.hold_max_s = 3.0;
+  o.seed = seed;
+  o.name = "holds";
+  return o;
+}
+
 model::RigLog RecordTrackingExperiment(const RigParams& params,
                                        const TrackingExperimentOptions& options) {
   PNEUMO_THROW_UNLESS(options.duration_s > 0.0, "RecordTrackingExperiment: duration_s must be > 0");
@@ -58,6 +74,7 @@ model::RigLog RecordTrackingExperiment(const RigParams& params,
                   .ideal_sensors = false});
   rig.Reset(reference.initial_position_m());
   Prbs prbs(DeriveSeed(options.seed, kPrbsStream));
+  std::mt19937_64 levels(DeriveSeed(options.seed, kPrbsStream));
 
   const double ts = params.sample_time_s;
   const auto samples = static_cast<std::size_t>(std::llround(options.duration_s / ts));
@@ -86,7 +103,10 @@ model::RigLog RecordTrackingExperiment(const RigParams& params,
     if ((m.status & model::kStatusEndStop) != 0) ++end_stop_samples;
     const double y_ref = reference.At(t).y_m;
     if (k % static_cast<std::size_t>(options.prbs_clock_samples) == 0) {
-      excitation_V = prbs.Next() ? options.prbs_amplitude_V : -options.prbs_amplitude_V;
+      excitation_V = options.dither == Dither::kRandomLevel
+                         ? Uniform(&levels, -options.prbs_amplitude_V, options.prbs_amplitude_V)
+                     : prbs.Next() ? options.prbs_amplitude_V
+                                   : -options.prbs_amplitude_V;
     }
     const double u = RoundTo(
         std::clamp(
@@ -111,9 +131,12 @@ model::RigLog RecordTrackingExperiment(const RigParams& params,
   log.temperature_K = params.gas.temperature_K;
   log.sample_time_s = ts;
   log.metadata = {
-      {"experiment", "tracking"},
+      {"experiment", options.name},
       {"seed", std::to_string(options.seed)},
-      {"controller", "u = sat(kp (y_ref - y) - kd v + prbs)"},
+      {"controller", options.dither == Dither::kRandomLevel
+                         ? "u = sat(kp (y_ref - y) - kd v + d), d uniform in +-prbs_amplitude_V"
+                         : "u = sat(kp (y_ref - y) - kd v + prbs)"},
+      {"dither", options.dither == Dither::kRandomLevel ? "random_level" : "prbs"},
       {"kp_V_per_m", Number(options.kp_V_per_m)},
       {"kd_V_s_per_m", Number(options.kd_V_s_per_m)},
       {"prbs_amplitude_V", Number(options.prbs_amplitude_V)},

@@ -38,6 +38,7 @@
 #include <utility>
 #include <vector>
 
+#include "pneumo/identify/coverage.hpp"
 #include "pneumo/model/box.hpp"
 #include "pneumo/model/flow_io.hpp"
 #include "pneumo/model/log_io.hpp"
@@ -104,6 +105,9 @@ struct IdentifyOptions {
   double prediction_horizon_s{0.2};
   double correlation_threshold{0.95};
   std::size_t max_correlations{20};
+  // What the data cannot tell: coverage of the (u, p) plane against the operating trajectory,
+  // the box widened where it is missing (coverage.hpp).
+  CoverageOptions coverage;
 };
 
 enum class IdentifyStatus {
@@ -154,7 +158,8 @@ struct IdentifyResult {
   IdentifyStatus status{IdentifyStatus::kInvalidInput};
   std::string message;
   model::Model model;  // the identified model, with `fit` and `provenance` filled
-  model::UncertaintyBox box;  // data-derived
+  model::UncertaintyBox box;  // data-derived, widened where the coverage is missing
+  Coverage coverage;          // written into the model as fit.coverage
   // Stiction: the 99 % quantile of the holding force while the carriage is stuck, over the
   // Coulomb level (>= 1); written into the model as fit.breakaway_friction_N.
   double breakaway_ratio{1.0};

@@ -33,12 +33,17 @@ struct RandomReferenceOptions {
 };
 model::Trajectory RandomReference(const RandomReferenceOptions& options, std::uint64_t seed);
 
-// u = sat(Kp (y_ref - y_meas) - Kd v_meas + prbs), prbs = +-A from a 16-bit maximal LFSR
-// (x^16 + x^14 + x^13 + x^11 + 1) held for `prbs_clock_samples` samples.
+// u = sat(Kp (y_ref - y_meas) - Kd v_meas + d). Dither kPrbs: d = +-A from a 16-bit maximal
+// LFSR (x^16 + x^14 + x^13 + x^11 + 1) held for `prbs_clock_samples` samples. kRandomLevel: d
+// uniform in [-A, A] held for `prbs_clock_samples` samples, so small |u| is visited as often
+// as large (with long reference holds, the near-null valve flow; `pneumo-rig record
+// --experiment holds`).
+enum class Dither { kPrbs, kRandomLevel };
 struct TrackingExperimentOptions {
   double duration_s{30.0};
   double prbs_amplitude_V{1.5};
   int prbs_clock_samples{3};
+  Dither dither{Dither::kPrbs};
   // Kp 50 V/m with Kd 10 V s/m is stable over 17-47 kg (Kd 2 is not at 47 kg: the pneumatic
   // resonance, ~1.2 Hz there, needs the velocity term) and tracks within ~4 cm rms.
   double kp_V_per_m{50.0};
@@ -47,11 +52,19 @@ struct TrackingExperimentOptions {
   std::uint64_t seed{1};             // reference, PRBS and sensor noise
   double max_step_s{2.5e-4};         // integration step of the rig
   RandomReferenceOptions reference;  // its duration_s is replaced by duration_s above
+  std::string name{"tracking"};      // the log's `experiment` metadata
 };
+
+// The experiment that covers the near-null valve flow (`pneumo-rig record --experiment holds`):
+// the tracking loop with a random-level dither uniform in +-dither_V held hold_s (rounded to
+// samples of sample_time_s), and reference holds of 1-3 s between the moves, where the P
+// controller sits near u = 0 and |u| stays within about dither_V.
+TrackingExperimentOptions HoldsExperiment(double duration_s, double dither_V, double hold_s,
+                                          double sample_time_s, std::uint64_t seed);
 
 // Runs the loop at params.sample_time_s from rest at y = 0. Columns t,u,p_P,p_N,y,v,y_ref (u as
 // applied, after saturation); metadata rig, mass_kg (the rig's mass), pressures, temperature,
-// sample_time_s, and experiment, seed, prbs_amplitude_V, kp_V_per_m, kd_V_s_per_m.
+// sample_time_s, and experiment, seed, dither, prbs_amplitude_V, kp_V_per_m, kd_V_s_per_m.
 model::RigLog RecordTrackingExperiment(const RigParams& params,
                                        const TrackingExperimentOptions& options);
 
