@@ -68,6 +68,27 @@ TEST(IdentifyCommand, WritesAModelThatReadsBackWithFitAndProvenance) {
   EXPECT_TRUE(m.provenance.at("options").contains("segment_length_s"));
   const pneumo::model::UncertaintyBox box = pneumo::model::ReadBox((dir / "box.json").string());
   EXPECT_GT(box.mass_rel, 0.0);
+  // What the data cannot tell, against the paper's trajectory by default.
+  EXPECT_THAT(r.out, HasSubstr("coverage of the (u, p) plane against the operating trajectory"));
+  ASSERT_TRUE(m.fit.contains("coverage")) << m.fit.dump();
+  EXPECT_THAT(m.fit.at("coverage").at("operating").get<std::string>(), HasSubstr("the paper's trajectory"));
+  EXPECT_FALSE(m.fit.at("coverage").at("regions").empty());
+}
+
+// --trajectory is the coverage's operating trajectory; --no-coverage leaves the step out.
+TEST(IdentifyCommand, CoverageFollowsTrajectoryAndNoCoverageLeavesItOut) {
+  const auto dir = TempDir();
+  const std::string common = kPneumo + " identify " + kData + "/logs/tracking_17kg.csv --initial " +
+                             kData + "/nominal_model.json --flow " + kData + "/flow_bench_P.csv " +
+                             kData + "/flow_bench_N.csv --json -o " + (dir / "model.json").string();
+  const Output gentle = RunCommand(common + " --trajectory " + kData + "/trajectory_gentle.json 2>/dev/null");
+  ASSERT_EQ(gentle.exit_code, 0) << gentle.out;
+  const nlohmann::json g = nlohmann::json::parse(gentle.out);
+  EXPECT_THAT(g.at("fit").at("coverage").at("operating").get<std::string>(),
+              HasSubstr("trajectory_gentle.json"));
+  const Output off = RunCommand(common + " --no-coverage 2>/dev/null");
+  ASSERT_EQ(off.exit_code, 0) << off.out;
+  EXPECT_FALSE(nlohmann::json::parse(off.out).at("fit").contains("coverage"));
 }
 
 // --json prints one object (nothing else on stdout) and --plot DIR writes the figures:

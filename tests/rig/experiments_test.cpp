@@ -110,6 +110,31 @@ TEST(TrackingExperiment, CommandIsTheSaturatedLawPlusPrbs) {
   EXPECT_GT(minus, 200);
 }
 
+// `record --experiment holds`: d = u - law is one level in [-0.3, 0.3] V for each 10 samples
+// (40 ms at 4 ms), the levels spread over that range; reference holds of 1-3 s.
+TEST(TrackingExperiment, HoldsExperimentHoldsRandomLevelsWithinTheDither) {
+  const TrackingExperimentOptions options = HoldsExperiment(6.0, 0.3, 0.04, 0.004, 5);
+  EXPECT_EQ(options.prbs_clock_samples, 10);
+  EXPECT_EQ(options.reference.hold_min_s, 1.0);
+  EXPECT_EQ(options.reference.hold_max_s, 3.0);
+  const model::RigLog log = RecordTrackingExperiment(DefaultRigParams(), options);
+  EXPECT_EQ(MetadataValue(log.metadata, "experiment"), "holds");
+  EXPECT_EQ(MetadataValue(log.metadata, "dither"), "random_level");
+  const double tol = 5e-5 + 50.0 * 5e-8 + 1e-9;  // as above: u to 0.1 mV, y_ref to 0.1 um
+  double lo = 1.0, hi = -1.0, previous = 0.0;
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    const double d = log.u_V[k] - (50.0 * (log.y_ref_m[k] - log.y_m[k]) - 10.0 * log.v_m_s[k]);
+    ASSERT_LT(std::abs(log.u_V[k]), 10.0) << k;  // never saturated here
+    EXPECT_LE(std::abs(d), 0.3 + tol) << k;
+    if (k % 10 != 0) {
+      EXPECT_NEAR(d, previous, 2.0 * tol) << k;
+    }
+    lo = std::min(lo, d), hi = std::max(hi, d), previous = d;
+  }
+  EXPECT_LT(lo, -0.2);  // 150 levels uniform in +-0.3 V
+  EXPECT_GT(hi, 0.2);
+}
+
 TEST(FlowBench, RecordsTheStaticCharacteristicWithPositiveFlowIntoTheChamber) {
   FlowBenchOptions options;
   options.relative_noise = 0.0;
