@@ -11,6 +11,11 @@ foreach(stage identify synthesize tune runtime)
     target_link_libraries(pneumo PRIVATE pneumo::${stage})
   endif()
 endforeach()
+# mpirun -n P pneumo validate|tune: only this program links MPI (validate/mpi/).
+if(TARGET pneumo::validate_mpi)
+  target_link_libraries(pneumo PRIVATE pneumo::validate_mpi)
+  target_compile_definitions(pneumo PRIVATE PNEUMO_HAVE_MPI)
+endif()
 # pneumo-run: the bench controller (runtime issue).
 file(GLOB PNEUMO_RUN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pneumo_run/*.cpp)
 if(PNEUMO_RUN_SOURCES AND TARGET pneumo::runtime)

@@ -6,10 +6,12 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "process_group.hpp"
 #include "pneumo/identify/identify.hpp"
 #include "pneumo/model/atomic_file.hpp"
 
 int main(int argc, char** argv) {
+  pneumo::apps::ProcessGroup group(&argc, &argv);  // MPI ranks under mpirun, else this process
   pneumo::identify::InitSolverLogging(argv[0]);
   // A Ctrl-C or a kill while an output is being written leaves no temporary file behind.
   pneumo::model::RemoveTemporaryFilesOnSignals();
@@ -39,10 +41,12 @@ int main(int argc, char** argv) {
   }
   try {
     for (const auto& command : commands)
-      if (command.subcommand->parsed()) return command.run();
+      if (command.subcommand->parsed()) {
+        group.RequireDistributable(command.subcommand->get_name());
+        return command.run();
+      }
   } catch (const std::exception& e) {
-    std::cerr << "pneumo: " << e.what() << "\n";
-    return 2;
+    return group.Fail(e.what(), 2);
   }
   return 2;
 }

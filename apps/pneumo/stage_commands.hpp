@@ -62,6 +62,11 @@ struct ValidateArgs {
   std::string command_line;
   // Which flags were given (replay takes the others from the validation block).
   bool given_plant{}, given_runs{}, given_seed{}, given_sampling{};
+  // Shards (validate_shards.hpp): --shard K/N -o PART.json runs one shard; --merge PART.json ...
+  // combines the parts into the validation one process would write.
+  std::string shard;
+  std::string part_output;
+  std::vector<std::string> merge;
 };
 
 int RunValidate(const ValidateArgs& args);

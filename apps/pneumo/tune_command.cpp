@@ -14,6 +14,7 @@
 #include "cli_checks.hpp"
 #include "commands.hpp"
 #include "input_checks.hpp"
+#include "process_group.hpp"
 #include "stage_commands.hpp"
 #include "verdicts.hpp"
 #include "pneumo/model/atomic_file.hpp"
@@ -110,6 +111,7 @@ int RunTune(const TuneArgs& a) {
     o.start = start;
   }
   o.progress = [](const std::string& line) { std::cerr << "tune: " << line << std::endl; };
+  o.distribution = ProcessDistribution();
   const tune::MassRange masses = tune::BoxMassRange(nominal, box);
   std::fprintf(stderr, "tune: %s plant, true mass %.1f-%.1f kg%s, %zu scenarios to start, budget %zu "
                "simulations, %d threads\n",
@@ -132,6 +134,7 @@ int RunTune(const TuneArgs& a) {
   validate::ValidationOptions vo;
   vo.sampling = {a.runs, a.seed, validate::SamplingMethod::kLatinHypercube, true};
   vo.threads = threads;
+  vo.distribution = ProcessDistribution();
   const validate::ValidationResult v = validate::Validate(final_scenario, spec, vo);
   const std::string box_source = "--box " + a.box_path + (envelope ? " with --mass-range " + a.mass_range : "");
   // When the spec is not met everywhere: the worst run, the rule that binds there, and the
@@ -182,7 +185,7 @@ int RunTune(const TuneArgs& a) {
         {"trajectory", model::ToJson(trajectory)}}}};
   if (t.start_objective) gains.tuning["start_objective"] = *t.start_objective;
   if (!failure.is_null()) gains.tuning["failure"] = failure;
-  model::WriteGains(a.output_path, gains);
+  if (IsLeader()) model::WriteGains(a.output_path, gains);  // under mpirun, rank 0 writes
 
   if (a.json) {
     std::cout << nlohmann::json{{"output", a.output_path},

@@ -11,7 +11,9 @@
 #include "cli_checks.hpp"
 #include "commands.hpp"
 #include "input_checks.hpp"
+#include "process_group.hpp"
 #include "stage_commands.hpp"
+#include "validate_shards.hpp"
 #include "verdicts.hpp"
 #include "pneumo/model/certificate_block.hpp"
 #include "pneumo/model/errors.hpp"
@@ -44,6 +46,9 @@ std::string CommandLine(const ValidateArgs& a) {
   if (!a.report_dir.empty()) c += " --report " + a.report_dir;
   if (!a.junit_path.empty()) c += " --junit " + a.junit_path;
   if (a.no_write) c += " --no-write";
+  if (!a.shard.empty()) c += " --shard " + a.shard + " -o " + a.part_output;
+  if (!a.merge.empty()) c += " --merge";
+  for (const std::string& part : a.merge) c += " " + part;
   return c;
 }
 
@@ -209,6 +214,7 @@ int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec
 
 int RunValidate(const ValidateArgs& args) {
   const model::Gains gains = model::ReadGains(args.gains_path);
+  if (!args.merge.empty()) return RunValidateMerge(args, gains);
   const validate::Spec spec = args.spec_path.empty() ? validate::DefaultSpec() : validate::ReadSpec(args.spec_path);
   if (args.replay) return RunReplay(args, gains, spec);
 
@@ -216,21 +222,33 @@ int RunValidate(const ValidateArgs& args) {
   NoteStaleBlocks(gains, args.gains_path);
   std::string box_source;
   const validate::Scenario scenario = MakeScenario(args, gains, blocks, &box_source);
-  // Every output before the runs: a failing command leaves them all as they were.
-  if (!args.no_write) CheckOutput("the gains file", args.gains_path);
-  if (!args.junit_path.empty()) CheckOutput("--junit", args.junit_path);
-  if (!args.report_dir.empty()) CheckOutputDirectory("--report", args.report_dir);
+  if (!args.shard.empty())
+    return RunValidateShard(args, scenario, spec, box_source, TrajectorySource(args, blocks));
+  CheckValidateOutputs(args);
   validate::ValidationOptions options;
   options.sampling = {args.runs, args.seed, validate::ParseSamplingMethod(args.sampling), true};
   options.threads = args.threads > 0 ? args.threads
                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.falsify_budget = args.falsify;
-  options.keep_traces_below = args.report_dir.empty() ? 0 : 2000;
+  options.keep_traces_below = args.report_dir.empty() ? 0 : kReportTraces;
   validate::ProgressLine progress("runs", validate::ProgressLine::StderrIsTerminal());
   options.progress = [&progress](std::size_t done, std::size_t total) { progress.Update(done, total); };
+  options.distribution = ProcessDistribution();
   const validate::ValidationResult r = validate::Validate(scenario, spec, options);
   progress.Finish();
+  return ReportValidation(args, r, spec, box_source, TrajectorySource(args, blocks));
+}
 
+void CheckValidateOutputs(const ValidateArgs& args) {
+  // Every output before the runs: a failing command leaves them all as they were.
+  if (!args.no_write) CheckOutput("the gains file", args.gains_path);
+  if (!args.junit_path.empty()) CheckOutput("--junit", args.junit_path);
+  if (!args.report_dir.empty()) CheckOutputDirectory("--report", args.report_dir);
+}
+
+int ReportValidation(const ValidateArgs& args, const validate::ValidationResult& r, const validate::Spec& spec,
+                     const std::string& box_source, const std::string& trajectory_source) {
+  const model::Gains& gains = r.scenario.gains;
   const auto& b = r.scenario.box;
   std::printf("pneumo validate %s: %s plant, %zu runs (1 nominal + %zu corners + %zu %s), seed %llu, "
               "%d threads, %.2f s\n",
@@ -242,9 +260,10 @@ int RunValidate(const ValidateArgs& args) {
               box_source.c_str(), Percent(b.mass_rel).c_str(), Percent(b.viscous_rel).c_str(),
               Percent(b.dry_friction_rel).c_str(), Percent(b.phi_rel).c_str(), Percent(b.psi_rel).c_str(),
               gains.model.mechanics.mass_kg * (1 - b.mass_rel), gains.model.mechanics.mass_kg * (1 + b.mass_rel));
-  std::printf("trajectory: %s, %zu segments, %.3g s\n", TrajectorySource(args, blocks).c_str(),
+  std::printf("trajectory: %s, %zu segments, %.3g s\n", trajectory_source.c_str(),
               r.scenario.trajectory.segments().size(), r.scenario.trajectory.duration_s());
   PrintSummary(r, spec);
+  if (!IsLeader()) return r.verdict.pass ? 0 : 1;  // rank 0 writes the files
 
   // The report and the JUnit file first, the gains file last: when one of them fails, the
   // gains file keeps its earlier validation block.
@@ -303,6 +322,7 @@ Command AddValidateCommand(CLI::App* app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--rig", args->rig_path, "pneumo.rig/1 parameters for --plant rig")->check(CLI::ExistingFile);
   cmd->add_flag("--no-write", args->no_write, "do not write the validation block into the gains file");
+  AddShardOptions(cmd, args.get());
   return {cmd, [args, plant, runs, seed, sampling] {
             args->given_plant = plant->count() > 0;
             args->given_runs = runs->count() > 0;

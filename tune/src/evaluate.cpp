@@ -18,11 +18,12 @@ std::vector<validate::Sample> InitialScenarios(const model::UncertaintyBox& box,
 
 Evaluation Evaluate(const validate::Scenario& base, const model::ControllerSettings& gains,
                     const std::vector<validate::Sample>& set, const validate::Spec& spec,
-                    int threads) {
+                    int threads, const validate::Distribution* distribution) {
   validate::Scenario scenario = base;
   scenario.gains.controller = gains;
   validate::MonteCarloOptions options;
   options.threads = std::max(1, threads);
+  options.distribution = distribution;
   const validate::MonteCarloResult mc = validate::RunSamples(scenario, set, options);
   Evaluation e;
   e.objective = -1.0;

@@ -62,7 +62,7 @@ struct Search {
       return has_best ? std::min(best, 1e6) : 1e6;
     }
     const model::ControllerSettings g = FromX(base->gains.controller, x);
-    const Evaluation e = Evaluate(*base, g, *set, options->spec, options->threads);
+    const Evaluation e = Evaluate(*base, g, *set, options->spec, options->threads, options->distribution);
     simulations += set->size();
     ++evaluations;
     // The first evaluation is the incumbent whatever its value (+inf for a non-finite metric).
@@ -126,6 +126,7 @@ Falsified Falsify(const validate::Scenario& base, const model::ControllerSetting
   current.metrics.sliding_band_m_s = options.spec.sliding_band_m_s;
   validate::MonteCarloOptions mc;
   mc.threads = std::max(1, options.threads);
+  mc.distribution = options.distribution;
   std::vector<validate::Sample> batch;
   if (options.falsify_batch > 0) {
     const validate::SamplePlan plan(base.box, {options.falsify_batch,
@@ -203,7 +204,7 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
     model::ControllerSettings g = *options.start;
     g.sample_time_s = base.gains.controller.sample_time_s;
     g.u_max_V = base.gains.controller.u_max_V;
-    const Evaluation e = Evaluate(base, g, out.scenarios, options.spec, options.threads);
+    const Evaluation e = Evaluate(base, g, out.scenarios, options.spec, options.threads, options.distribution);
     search.simulations += out.scenarios.size();
     ++search.evaluations;
     out.start_objective = e.objective;
@@ -283,7 +284,7 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
                                 std::to_string(out.scenarios.size()) + " scenarios");
   out.gains = FromX(base.gains.controller, search.best_x.data());
   // The objective on the final set (the last scenario may have been added after the search).
-  out.final = Evaluate(base, out.gains, out.scenarios, options.spec, options.threads);
+  out.final = Evaluate(base, out.gains, out.scenarios, options.spec, options.threads, options.distribution);
   out.simulations = search.simulations + out.scenarios.size();
   out.evaluations = search.evaluations + 1;
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

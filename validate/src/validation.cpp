@@ -1,5 +1,7 @@
 #include "pneumo/validate/validation.hpp"
 
+#include "pneumo/model/errors.hpp"
+
 namespace pneumo::validate {
 
 ValidationResult Validate(Scenario scenario, const Spec& spec, const ValidationOptions& options) {
@@ -9,7 +11,14 @@ ValidationResult Validate(Scenario scenario, const Spec& spec, const ValidationO
   mc.threads = options.threads;
   mc.keep_traces_below = options.keep_traces_below;
   mc.progress = options.progress;
+  mc.distribution = options.distribution;
   MonteCarloResult monte_carlo = RunMonteCarlo(scenario, plan, mc);
+  return Conclude(std::move(scenario), std::move(plan), std::move(monte_carlo), spec, options);
+}
+
+ValidationResult Conclude(Scenario scenario, SamplePlan plan, MonteCarloResult monte_carlo,
+                          const Spec& spec, const ValidationOptions& options) {
+  PNEUMO_THROW_UNLESS(monte_carlo.runs.size() == plan.size(), "Conclude: a run per sample of the plan");
   Aggregates aggregates = Aggregate(monte_carlo.runs, options.worst_count);
   std::optional<FalsifyResult> worst_case;
   if (options.falsify_budget > 0) {

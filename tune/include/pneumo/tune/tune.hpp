@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "pneumo/model/gains.hpp"
+#include "pneumo/validate/distribution.hpp"
 #include "pneumo/validate/sampling.hpp"
 #include "pneumo/validate/scenario.hpp"
 #include "pneumo/validate/spec.hpp"
@@ -55,6 +56,9 @@ struct TuneOptions {
   // Evaluated first; the incumbent (where a local search may start) when inside the bounds.
   std::optional<model::ControllerSettings> start;
   std::function<void(const std::string&)> progress;  // one line per event; may be empty
+  // The processes that share every batch of runs (validate/distribution.hpp), null: this one.
+  // Each process runs the same search on the gathered results: the same tuning as one process.
+  const validate::Distribution* distribution{nullptr};
 };
 
 // The worst point of a scenario set for some gains.
@@ -96,7 +100,7 @@ std::vector<validate::Sample> InitialScenarios(const model::UncertaintyBox& box,
 // J of `gains` over `set` (base.gains supplies the nominal model and the sample time).
 Evaluation Evaluate(const validate::Scenario& base, const model::ControllerSettings& gains,
                     const std::vector<validate::Sample>& set, const validate::Spec& spec,
-                    int threads);
+                    int threads, const validate::Distribution* distribution = nullptr);
 
 // One falsifier round for `gains` against `set` (whose J is `set_objective`): the fresh batch and
 // the NLopt search, within `budget` simulations (the search gets at least one). `added` holds

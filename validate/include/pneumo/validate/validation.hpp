@@ -24,6 +24,7 @@ struct ValidationOptions {
   std::size_t keep_traces_below{0};   // MonteCarloOptions::keep_traces_below (report envelopes)
   std::size_t worst_count{5};         // worst runs listed
   std::function<void(std::size_t, std::size_t)> progress;
+  const Distribution* distribution{nullptr};  // MonteCarloOptions::distribution
 };
 
 struct ValidationResult {
@@ -37,5 +38,11 @@ struct ValidationResult {
 
 // Throws what a run throws. The scenario's metrics.sliding_band_m_s is replaced by the spec's.
 ValidationResult Validate(Scenario scenario, const Spec& spec, const ValidationOptions& options);
+
+// What Validate does once the runs are made (by one process, or merged from shards): the
+// aggregates, the worst-case search when asked, the verdict. `scenario` as run (its sliding
+// band the spec's); `monte_carlo.runs` every sample of `plan`, by index.
+ValidationResult Conclude(Scenario scenario, SamplePlan plan, MonteCarloResult monte_carlo,
+                          const Spec& spec, const ValidationOptions& options);
 
 }  // namespace pneumo::validate

@@ -1,0 +1,84 @@
+#include "process_group.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+#ifdef PNEUMO_HAVE_MPI
+#include "pneumo/validate/mpi_distribution.hpp"
+#endif
+
+namespace pneumo::apps {
+namespace {
+
+const validate::Distribution* g_distribution = nullptr;
+
+}  // namespace
+
+struct ProcessGroup::Impl {
+#ifdef PNEUMO_HAVE_MPI
+  std::unique_ptr<validate::MpiSession> mpi;
+#endif
+  int saved_stderr{-1};  // the real stderr of a silenced rank, for its errors
+};
+
+ProcessGroup::ProcessGroup(int* argc, char*** argv) : impl_(std::make_unique<Impl>()) {
+#ifdef PNEUMO_HAVE_MPI
+  impl_->mpi = validate::MpiSession::StartIfLaunched(argc, argv);
+  if (impl_->mpi) g_distribution = &impl_->mpi->distribution();
+#else
+  (void)argc, (void)argv;
+#endif
+  if (IsLeader()) return;
+  // Ranks other than 0 compute what rank 0 computes: one copy of every line is enough.
+  std::fflush(stdout), std::fflush(stderr);
+  impl_->saved_stderr = ::dup(2);
+  const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+  if (null >= 0) {
+    ::dup2(null, 1), ::dup2(null, 2);
+    ::close(null);
+  }
+}
+
+ProcessGroup::~ProcessGroup() {
+  std::fflush(stdout), std::fflush(stderr);
+  g_distribution = nullptr;
+}
+
+void ProcessGroup::RequireDistributable(const std::string& command) const {
+  const validate::Distribution* d = ProcessDistribution();
+  if (d == nullptr || d->size() == 1 || command == "validate" || command == "tune") return;
+  throw std::invalid_argument("pneumo " + command + " runs on one process: under mpirun (" +
+                              std::to_string(d->size()) + " ranks) only validate and tune share their runs");
+}
+
+int ProcessGroup::Fail(const std::string& what, int exit_code) {
+  const validate::Distribution* d = ProcessDistribution();
+  if (d == nullptr || d->size() == 1) {
+    std::fprintf(stderr, "pneumo: %s\n", what.c_str());
+    return exit_code;
+  }
+  if (IsLeader()) {
+    std::fprintf(stderr, "pneumo: %s\n", what.c_str());
+    std::fflush(stderr);
+  } else if (impl_->saved_stderr >= 0) {
+    const std::string line = "pneumo (rank " + std::to_string(d->rank()) + " of " + std::to_string(d->size()) +
+                             "): " + what + "\n";
+    if (::write(impl_->saved_stderr, line.data(), line.size()) < 0) {
+      // Nothing more to do: the exit code still says it failed.
+    }
+  }
+#ifdef PNEUMO_HAVE_MPI
+  std::fflush(stdout);
+  impl_->mpi->Abort(exit_code);
+#endif
+  return exit_code;
+}
+
+const validate::Distribution* ProcessDistribution() { return g_distribution; }
+
+bool IsLeader() { return g_distribution == nullptr || g_distribution->rank() == 0; }
+
+}  // namespace pneumo::apps
