@@ -4,7 +4,7 @@ include(GoogleTest)
 # through it), the branch-and-bound's (synthesize) and the runtime's logger thread, on the
 # in-process benches (simulated time). The ThreadSanitizer build (PNEUMO_TSAN) builds only these
 # stages and discovers only these tests: `ctest -L threads`.
-set(PNEUMO_THREAD_TESTS_validate "Validation.SameSeedGivesIdenticalResultsOnOneAndTwoThreads")
+set(PNEUMO_THREAD_TESTS_validate "Validation.SameSeedGivesIdenticalResultsOnOneAndTwoThreads:Distribution.*")
 set(PNEUMO_THREAD_TESTS_tune "TuneEvaluate.*")
 set(PNEUMO_THREAD_TESTS_synthesize "BbarBounds.*")
 set(PNEUMO_THREAD_TESTS_runtime "Controller.*:LinkSafety.*:CommandLag.*:SessionStart.*")

@@ -34,10 +34,12 @@ std::string Percent(double x) { return std::to_string(static_cast<int>(std::lrou
 
 // The command as a user would type it again (the flags that matter, with their values).
 std::string CommandLine(const ValidateArgs& a) {
-  std::string c = "pneumo validate " + a.gains_path + " --plant " + a.plant;
+  std::string c = "pneumo validate " + a.gains_path;
+  if (a.merge.empty()) c += " --plant " + a.plant;  // a merge runs what its parts say
   if (!a.box_path.empty()) c += " --box " + a.box_path;
   if (!a.spec_path.empty()) c += " --spec " + a.spec_path;
-  c += " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed) + " --sampling " + a.sampling;
+  if (a.merge.empty())
+    c += " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed) + " --sampling " + a.sampling;
   if (a.threads > 0) c += " --threads " + std::to_string(a.threads);
   if (a.falsify > 0) c += " --falsify " + std::to_string(a.falsify);
   if (a.replay) c += " --replay " + std::to_string(*a.replay);
