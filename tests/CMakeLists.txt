@@ -80,6 +80,20 @@ if(TARGET pneumo_runtime_tests AND NOT PNEUMO_TSAN)
   add_dependencies(pneumo_runtime_tests pneumo-run pneumo-rig)
 endif()
 
+# mpirun -n 2 pneumo validate|tune against one process (label `mpi`: OpenMPI's own allocations
+# are leaks by LeakSanitizer's standards, so the ASan phase leaves these out: ctest -LE mpi).
+if(TARGET pneumo::validate_mpi AND MPIEXEC_EXECUTABLE AND NOT PNEUMO_TSAN)
+  add_executable(pneumo_mpi_tests mpi/mpirun_test.cpp)
+  target_link_libraries(pneumo_mpi_tests PRIVATE GTest::gmock GTest::gtest_main)
+  target_include_directories(pneumo_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(pneumo_mpi_tests PRIVATE
+    PNEUMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PNEUMO_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    PNEUMO_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(pneumo_mpi_tests pneumo)
+  gtest_discover_tests(pneumo_mpi_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS mpi RUN_SERIAL TRUE ENVIRONMENT TMPDIR=${PNEUMO_TEST_TMPDIR})
+endif()
+
 # The identify CLI smoke tests run `pneumo identify`; other identify tests check private pieces
 # (the analytic segment Jacobian against Ceres' autodiff).
 if(TARGET pneumo_identify_tests)
