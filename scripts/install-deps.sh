@@ -8,6 +8,7 @@ packages=(
   libceres-dev libnlopt-cxx-dev coinor-libipopt-dev libboost-dev
   gnuplot-nox libsodium-dev
   clang-14 libclang-rt-14-dev
+  libopenmpi-dev openmpi-bin
 )
 missing=()
 for p in "${packages[@]}"; do

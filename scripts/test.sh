@@ -32,10 +32,12 @@ phase_end "Release"
 
 # The sanitizer build leaves out the whole-box tuning tests (tests/tune_slow, ~10^5 closed
 # loops): tune's code is sanitized through the short cases of tests/tune. UBSan includes
-# float-cast-overflow (a test checks that it reports).
+# float-cast-overflow (a test checks that it reports). It is built without MPI (so without the
+# `mpi` tests): OpenMPI's MPI_Init keeps allocations that LeakSanitizer reports as leaks; the
+# sharing of runs among ranks is sanitized through an in-process Distribution (Distribution.*).
 phase "AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
 bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPNEUMO_SANITIZE=ON \
-  -DPNEUMO_BUILD_BENCHMARKS=OFF -DPNEUMO_SLOW_TESTS=OFF
+  -DPNEUMO_BUILD_BENCHMARKS=OFF -DPNEUMO_SLOW_TESTS=OFF -DPNEUMO_MPI=OFF
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 run_ctest build-asan
 phase_end "ASan + UBSan"
 
