@@ -33,7 +33,8 @@ phase_end "Release"
 # The sanitizer build leaves out the whole-box tuning tests (tests/tune_slow, ~10^5 closed
 # loops): tune's code is sanitized through the short cases of tests/tune. UBSan includes
 # float-cast-overflow (a test checks that it reports). It is built without MPI (so without the
-# `mpi` tests): OpenMPI's MPI_Init keeps allocations that LeakSanitizer reports as leaks; the
+# `mpi` tests): under mpirun, OpenMPI 4.1 keeps ~120 kB in ~3 350 blocks per rank that
+# LeakSanitizer reports as leaks (measured; a program that links it without mpirun does not); the
 # sharing of runs among ranks is sanitized through an in-process Distribution (Distribution.*).
 phase "AddressSanitizer + UndefinedBehaviorSanitizer build and tests"
 bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPNEUMO_SANITIZE=ON \
