@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #ifdef PNEUMO_HAVE_MPI
@@ -22,6 +23,7 @@ struct ProcessGroup::Impl {
   std::unique_ptr<validate::MpiSession> mpi;
 #endif
   int saved_stderr{-1};  // the real stderr of a silenced rank, for its errors
+  int launched_without_mpi{0};  // ranks an MPI launcher started, for a pneumo without MPI
 };
 
 ProcessGroup::ProcessGroup(int* argc, char*** argv) : impl_(std::make_unique<Impl>()) {
@@ -30,6 +32,8 @@ ProcessGroup::ProcessGroup(int* argc, char*** argv) : impl_(std::make_unique<Imp
   if (impl_->mpi) g_distribution = &impl_->mpi->distribution();
 #else
   (void)argc, (void)argv;
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* size = std::getenv(name)) impl_->launched_without_mpi = std::atoi(size);
 #endif
   if (IsLeader()) return;
   // Ranks other than 0 compute what rank 0 computes: one copy of every line is enough.
@@ -48,6 +52,11 @@ ProcessGroup::~ProcessGroup() {
 }
 
 void ProcessGroup::RequireDistributable(const std::string& command) const {
+  if (impl_->launched_without_mpi > 1)
+    throw std::invalid_argument("this pneumo was built without MPI: under mpirun each of the " +
+                                std::to_string(impl_->launched_without_mpi) +
+                                " processes would run the whole " + command +
+                                " (build with libopenmpi-dev installed, or use validate --shard K/N)");
   const validate::Distribution* d = ProcessDistribution();
   if (d == nullptr || d->size() == 1 || command == "validate" || command == "tune") return;
   throw std::invalid_argument("pneumo " + command + " runs on one process: under mpirun (" +
