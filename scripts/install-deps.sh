@@ -9,6 +9,7 @@ packages=(
   gnuplot-nox libsodium-dev
   clang-14 libclang-rt-14-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib
+  libopenmpi-dev openmpi-bin
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -4,7 +4,7 @@ include(GoogleTest)
 # through it), the branch-and-bound's (synthesize) and the runtime's logger thread, on the
 # in-process benches (simulated time). The ThreadSanitizer build (PNEUMO_TSAN) builds only these
 # stages and discovers only these tests: `ctest -L threads`.
-set(PNEUMO_THREAD_TESTS_validate "Validation.SameSeedGivesIdenticalResultsOnOneAndTwoThreads")
+set(PNEUMO_THREAD_TESTS_validate "Validation.SameSeedGivesIdenticalResultsOnOneAndTwoThreads:Distribution.*")
 set(PNEUMO_THREAD_TESTS_tune "TuneEvaluate.*")
 set(PNEUMO_THREAD_TESTS_synthesize "BbarBounds.*")
 set(PNEUMO_THREAD_TESTS_runtime "Controller.*:LinkSafety.*:CommandLag.*:SessionStart.*")
@@ -83,6 +83,20 @@ endif()
 # validate's figure helpers (the zoom window, the ranges that hold a spec limit) are private.
 if(TARGET pneumo_validate_tests)
   target_include_directories(pneumo_validate_tests PRIVATE ${PROJECT_SOURCE_DIR}/validate/src)
+endif()
+
+# mpirun -n 2 pneumo validate|tune against one process (label `mpi`: OpenMPI's own allocations
+# are leaks by LeakSanitizer's standards, so the ASan phase leaves these out: ctest -LE mpi).
+if(TARGET pneumo::validate_mpi AND MPIEXEC_EXECUTABLE AND NOT PNEUMO_TSAN)
+  add_executable(pneumo_mpi_tests mpi/mpirun_test.cpp)
+  target_link_libraries(pneumo_mpi_tests PRIVATE GTest::gmock GTest::gtest_main)
+  target_include_directories(pneumo_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(pneumo_mpi_tests PRIVATE
+    PNEUMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PNEUMO_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    PNEUMO_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(pneumo_mpi_tests pneumo)
+  gtest_discover_tests(pneumo_mpi_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS mpi RUN_SERIAL TRUE ENVIRONMENT TMPDIR=${PNEUMO_TEST_TMPDIR})
 endif()
 
 # The identify CLI smoke tests run `pneumo identify`; other identify tests check private pieces
