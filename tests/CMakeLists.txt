@@ -4,7 +4,7 @@ include(GoogleTest)
 # through it), the branch-and-bound's (synthesize) and the runtime's logger thread, on the
 # in-process benches (simulated time). The ThreadSanitizer build (PNEUMO_TSAN) builds only these
 # stages and discovers only these tests: `ctest -L threads`.
-set(PNEUMO_THREAD_TESTS_validate "Validation.SameSeedGivesIdenticalResultsOnOneAndTwoThreads")
+set(PNEUMO_THREAD_TESTS_validate "Validation.SameSeedGivesIdenticalResultsOnOneAndTwoThreads:Distribution.*")
 set(PNEUMO_THREAD_TESTS_tune "TuneEvaluate.*")
 set(PNEUMO_THREAD_TESTS_synthesize "BbarBounds.*")
 set(PNEUMO_THREAD_TESTS_runtime "Controller.*:LinkSafety.*:CommandLag.*:SessionStart.*")
@@ -80,6 +80,25 @@ if(TARGET pneumo_runtime_tests AND NOT PNEUMO_TSAN)
   add_dependencies(pneumo_runtime_tests pneumo-run pneumo-rig)
 endif()
 
+# validate's figure helpers (the zoom window, the ranges that hold a spec limit) are private.
+if(TARGET pneumo_validate_tests)
+  target_include_directories(pneumo_validate_tests PRIVATE ${PROJECT_SOURCE_DIR}/validate/src)
+endif()
+
+# mpirun -n 2 pneumo validate|tune against one process (label `mpi`: OpenMPI's own allocations
+# are leaks by LeakSanitizer's standards, so the ASan phase leaves these out: ctest -LE mpi).
+if(TARGET pneumo::validate_mpi AND MPIEXEC_EXECUTABLE AND NOT PNEUMO_TSAN)
+  add_executable(pneumo_mpi_tests mpi/mpirun_test.cpp)
+  target_link_libraries(pneumo_mpi_tests PRIVATE GTest::gmock GTest::gtest_main)
+  target_include_directories(pneumo_mpi_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(pneumo_mpi_tests PRIVATE
+    PNEUMO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PNEUMO_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    PNEUMO_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(pneumo_mpi_tests pneumo)
+  gtest_discover_tests(pneumo_mpi_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS mpi RUN_SERIAL TRUE ENVIRONMENT TMPDIR=${PNEUMO_TEST_TMPDIR})
+endif()
+
 # The identify CLI smoke tests run `pneumo identify`; other identify tests check private pieces
 # (the analytic segment Jacobian against Ceres' autodiff).
 if(TARGET pneumo_identify_tests)
@@ -96,4 +115,30 @@ if(PNEUMO_SANITIZE)
   add_test(NAME Sanitizer.FloatCastOverflowIsReported COMMAND pneumo_float_cast_overflow_check)
   set_tests_properties(Sanitizer.FloatCastOverflowIsReported PROPERTIES
     PASS_REGULAR_EXPRESSION "outside the range of representable values")
+endif()
+
+# The package (cmake/pneumoConfig.cmake.in): the build tree installed into a staging prefix, then
+# tests/consumer built and run against it (model + runtime where no solver can be found; with
+# identify, validate and tune) and through add_subdirectory. Label `package`; after a build of
+# every target (cmake --install needs them all). Not in the sanitizer builds, whose libraries a
+# plain consumer cannot link.
+if(NOT PNEUMO_SANITIZE AND NOT PNEUMO_TSAN AND NOT PNEUMO_FUZZ)
+  set(PNEUMO_CONSUMER_WORK_DIR ${PNEUMO_TEST_TMPDIR}/consumer)
+  foreach(step install model-runtime solvers add-subdirectory)
+    add_test(NAME Package.${step} COMMAND ${CMAKE_COMMAND}
+      -DSTEP=${step} -DPNEUMO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DPNEUMO_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DWORK_DIR=${PNEUMO_CONSUMER_WORK_DIR} -DVERSION=${PROJECT_VERSION}
+      -DGENERATOR=${CMAKE_GENERATOR} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -DCXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+      -DMODEL_LIBRARY=$<TARGET_FILE_NAME:pneumo_model>
+      -DBINDIR=${CMAKE_INSTALL_BINDIR} -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR}
+      -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DDATADIR=${CMAKE_INSTALL_DATADIR}
+      -DDOCDIR=${CMAKE_INSTALL_DOCDIR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+    set_tests_properties(Package.${step} PROPERTIES LABELS package TIMEOUT 600)
+  endforeach()
+  set_tests_properties(Package.install PROPERTIES FIXTURES_SETUP pneumo_installed)
+  set_tests_properties(Package.model-runtime Package.solvers PROPERTIES
+    FIXTURES_REQUIRED pneumo_installed)
 endif()

@@ -13,12 +13,14 @@
 #include "commands.hpp"
 #include "input_checks.hpp"
 #include "stage_commands.hpp"
+#include "threads.hpp"
 #include "pneumo/identify/identify.hpp"
 #include "pneumo/identify/report.hpp"
 #include "pneumo/model/atomic_file.hpp"
 #include "pneumo/model/flow_io.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/model/log_io.hpp"
+#include "pneumo/model/trajectory.hpp"
 
 namespace pneumo::apps {
 namespace {
@@ -47,6 +49,23 @@ void PrintFit(const char* title, const std::vector<identify::LogFit>& fits) {
                 f.position_fit_percent);
 }
 
+// What the data cannot tell: the uncovered regions, the widening, the experiment to run.
+void PrintCoverage(const identify::Coverage& c) {
+  if (!c.assessed) {
+    if (!c.operating.empty()) std::printf("coverage: %s\n", c.operating.c_str());
+    return;
+  }
+  std::printf("coverage of the (u, p) plane against the operating trajectory (%zu samples: %s):\n",
+              c.operating_samples, c.operating.c_str());
+  if (c.uncovered.empty())
+    std::printf("  every region that decides the fit is covered by the logs or the bench\n");
+  for (const auto& f : c.uncovered) std::printf("  warning: %s\n", f.text.c_str());
+  if (!c.widening.empty()) std::printf("  box widened: %s\n", c.widening.c_str());
+  if (!c.suggestion.empty())
+    std::printf("  suggested experiment: %s\n    (%s)\n", c.suggestion.c_str(),
+                c.suggestion_note.c_str());
+}
+
 }  // namespace
 
 void CheckIdentifyOutputs(const IdentifyArgs& args) {
@@ -69,6 +88,14 @@ int RunIdentify(const IdentifyArgs& args) {
     flows.push_back(std::move(f));
   }
   identify::IdentifyOptions options;
+  options.coverage.enabled = !args.no_coverage;
+  if (!args.trajectory_path.empty()) {
+    options.coverage.trajectory = model::ReadTrajectory(args.trajectory_path);
+    options.coverage.trajectory_name = args.trajectory_path;
+    CheckTrajectoryFits(*options.coverage.trajectory, args.trajectory_path, initial, args.initial_path);
+  }
+  if (!args.operating_gains_path.empty())
+    options.coverage.controller = model::ReadGains(args.operating_gains_path).controller;
   options.dead_volumes = args.free_dead_volumes      ? identify::DeadVolumes::kFree
                          : args.dead_volumes == "free"  ? identify::DeadVolumes::kFree
                          : args.dead_volumes == "fixed" ? identify::DeadVolumes::kFixed
@@ -76,7 +103,7 @@ int RunIdentify(const IdentifyArgs& args) {
   options.autodiff_segments = args.autodiff;
   options.flow_degree = args.flow_degree;
   options.segment_length_s = args.segment_length_s;
-  options.num_threads = args.threads;
+  options.num_threads = ThreadsOrAllCores(args.threads);
   identify::IdentifyResult result = identify::Identify(logs, initial, flows, options, validation);
   result.model.provenance["inputs"].push_back(
       {{"role", "initial"}, {"name", args.initial_path},
@@ -89,7 +116,7 @@ int RunIdentify(const IdentifyArgs& args) {
   // The plots first (several files, and gnuplot may fail), then the model and the box together.
   std::vector<std::string> plots;
   if (fitted && !args.plot_dir.empty())
-    plots = identify::WritePlots(result, logs, flows, options, args.plot_dir);
+    plots = identify::WritePlots(result, logs, flows, options, args.plot_dir, validation);
   if (result.ok()) {
     model::StagedWrites outputs;
     outputs.Add(args.output, model::ToJson(result.model).dump(2) + "\n");
@@ -128,6 +155,7 @@ int RunIdentify(const IdentifyArgs& args) {
     PrintFit("validation (held out; mass by equation error):", result.validation);
     for (const auto& c : result.correlations)
       std::printf("  correlation %s ~ %s: %.3f\n", c.a.c_str(), c.b.c_str(), c.rho);
+    PrintCoverage(result.coverage);
     const auto& b = result.box;
     std::printf("box: mass %.3f viscous %.3f dry %.3f phi %.3f psi %.3f (relative), phi %.3g g/s "
                 "(absolute), friction rate %.4g N/s\n", b.mass_rel, b.viscous_rel, b.dry_friction_rel,
@@ -155,16 +183,16 @@ Command AddIdentifyCommand(CLI::App* app) {
       "--initial data/nominal_model.json -o model.json");
   cmd->add_option("logs", args->logs, "pneumo.log/1 files (one mass each)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)->default_str("");
   cmd->add_option("--initial", args->initial_path,
                   "pneumo.model/1: geometry, r, T, supply/exhaust taken as measured; the rest "
                   "are first guesses")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--flow", args->flows, "pneumo.flow/1 flow-bench files (metadata 'valve: P|N')")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)->default_str("");
   cmd->add_option("--validate-on", args->validate_on, "held-out pneumo.log/1 files")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)->default_str("");
   auto* volumes = cmd->add_option(
       "--dead-volumes", args->dead_volumes,
       "fixed: at the initial model's values; auto: estimated when the data determine them "
@@ -176,7 +204,7 @@ Command AddIdentifyCommand(CLI::App* app) {
   cmd->add_flag("--autodiff", args->autodiff,
                 "segment Jacobians by Ceres autodiff (the reference) instead of the analytic sensitivities");
   cmd->add_option("--box-out", args->box_out, "write a data-derived pneumo.box/1");
-  cmd->add_option("--plot", args->plot_dir, "write PNG plots (gnuplot) into this directory");
+  cmd->add_option("--plot", args->plot_dir, "write figures (gnuplot, PNG and SVG) into this directory");
   cmd->add_flag("--json", args->json, "print the result as one JSON object");
   cmd->add_option("--flow-degree", args->flow_degree,
                   "degree of the flow polynomials (default 0: chosen by cross-validation)")
@@ -184,7 +212,18 @@ Command AddIdentifyCommand(CLI::App* app) {
   // A segment spans a few samples at least and a log at most (its count is duration / length).
   cmd->add_option("--segment-length", args->segment_length_s, "multiple-shooting segment [s], 0.01 to 100")
       ->check(FiniteRange(0.01, 100.0));
-  cmd->add_option("--threads", args->threads, "solver threads")->check(CLI::Range(1, 64));
+  cmd->add_option("--threads", args->threads,
+                  "solver threads (0: all cores; the fit differs in its last digits with the count)")
+      ->check(CLI::Range(0, 256));
+  cmd->add_option("--trajectory", args->trajectory_path,
+                  "pneumo.trajectory/1 the gains will track, for the coverage report (default: the paper's)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--operating-gains", args->operating_gains_path,
+                  "pneumo.gains/1 whose law tracks --trajectory in the coverage's closed loop "
+                  "(default: data/gains_hand_tuned.json's settings)")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--no-coverage", args->no_coverage,
+                "no coverage report and no box widening where the data do not cover the operating trajectory");
   cmd->add_option("-o,--output", args->output, "the identified pneumo.model/1")->required();
   return {cmd, [args] { return RunIdentify(*args); }};
 }

@@ -3,6 +3,7 @@
 // Exit code: 0 pass, 1 fail, 2 error (main turns exceptions into 2).
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -11,7 +12,10 @@
 #include "cli_checks.hpp"
 #include "commands.hpp"
 #include "input_checks.hpp"
+#include "process_group.hpp"
 #include "stage_commands.hpp"
+#include "text_to_stderr.hpp"
+#include "validate_shards.hpp"
 #include "verdicts.hpp"
 #include "pneumo/model/certificate_block.hpp"
 #include "pneumo/model/errors.hpp"
@@ -28,14 +32,20 @@
 namespace pneumo::apps {
 namespace {
 
+nlohmann::json PathOrNull(const std::string& path) {
+  return path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path);
+}
+
 std::string Percent(double x) { return std::to_string(static_cast<int>(std::lround(100 * x))); }
 
 // The command as a user would type it again (the flags that matter, with their values).
 std::string CommandLine(const ValidateArgs& a) {
-  std::string c = "pneumo validate " + a.gains_path + " --plant " + a.plant;
+  std::string c = "pneumo validate " + a.gains_path;
+  if (a.merge.empty()) c += " --plant " + a.plant;  // a merge runs what its parts say
   if (!a.box_path.empty()) c += " --box " + a.box_path;
   if (!a.spec_path.empty()) c += " --spec " + a.spec_path;
-  c += " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed) + " --sampling " + a.sampling;
+  if (a.merge.empty())
+    c += " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed) + " --sampling " + a.sampling;
   if (a.threads > 0) c += " --threads " + std::to_string(a.threads);
   if (a.falsify > 0) c += " --falsify " + std::to_string(a.falsify);
   if (a.replay) c += " --replay " + std::to_string(*a.replay);
@@ -44,6 +54,9 @@ std::string CommandLine(const ValidateArgs& a) {
   if (!a.report_dir.empty()) c += " --report " + a.report_dir;
   if (!a.junit_path.empty()) c += " --junit " + a.junit_path;
   if (a.no_write) c += " --no-write";
+  if (!a.shard.empty()) c += " --shard " + a.shard + " -o " + a.part_output;
+  if (!a.merge.empty()) c += " --merge";
+  for (const std::string& part : a.merge) c += " " + part;
   return c;
 }
 
@@ -163,6 +176,7 @@ void PrintSummary(const validate::ValidationResult& r, const validate::Spec& spe
 }
 
 int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec& spec) {
+  TextToStderr text(args.json);
   // Unless flags say otherwise, replay what the validation block says was run.
   const Blocks blocks = ReadBlocks(gains, args.gains_path);
   std::string from_block;
@@ -197,11 +211,19 @@ int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec
   validate::ReportOptions ro{args.gains_path, box_source, args.command_line, "", "gnuplot"};
   const validate::ReportOutcome out = validate::WriteReplay(replay_dir, scenario, spec, run, trace, ro);
   std::printf("wrote %s (%s)\n", out.markdown_path.c_str(),
-              out.plots_ok ? "time series and 2 plots" : ("no plots: " + out.plot_message).c_str());
+              out.plots_ok ? ("time series and " + std::to_string(out.pngs.size()) + " plots").c_str()
+                           : ("no plots: " + out.plot_message).c_str());
   const auto broken = validate::BrokenRules(spec, run.result);
   std::printf("sample %zu %s the spec", run.sample.index, broken.empty() ? "passes" : "FAILS");
   for (const std::string& b : broken) std::printf(" %s", b.c_str());
   std::printf("\n");
+  if (args.json) {
+    text.Restore();
+    std::cout << nlohmann::json{{"gains", args.gains_path}, {"passed", broken.empty()},
+                                {"replay", validate::RunToJson(scenario, spec, run)},
+                                {"report", out.markdown_path}}.dump()
+              << "\n";
+  }
   return broken.empty() ? 0 : 1;
 }
 
@@ -209,28 +231,42 @@ int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec
 
 int RunValidate(const ValidateArgs& args) {
   const model::Gains gains = model::ReadGains(args.gains_path);
+  if (!args.merge.empty()) return RunValidateMerge(args, gains);
   const validate::Spec spec = args.spec_path.empty() ? validate::DefaultSpec() : validate::ReadSpec(args.spec_path);
   if (args.replay) return RunReplay(args, gains, spec);
+  TextToStderr text(args.json);
 
   const Blocks blocks = ReadBlocks(gains, args.gains_path);
   NoteStaleBlocks(gains, args.gains_path);
   std::string box_source;
   const validate::Scenario scenario = MakeScenario(args, gains, blocks, &box_source);
-  // Every output before the runs: a failing command leaves them all as they were.
-  if (!args.no_write) CheckOutput("the gains file", args.gains_path);
-  if (!args.junit_path.empty()) CheckOutput("--junit", args.junit_path);
-  if (!args.report_dir.empty()) CheckOutputDirectory("--report", args.report_dir);
+  if (!args.shard.empty())
+    return RunValidateShard(args, scenario, spec, box_source, TrajectorySource(args, blocks));
+  CheckValidateOutputs(args);
   validate::ValidationOptions options;
   options.sampling = {args.runs, args.seed, validate::ParseSamplingMethod(args.sampling), true};
   options.threads = args.threads > 0 ? args.threads
                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.falsify_budget = args.falsify;
-  options.keep_traces_below = args.report_dir.empty() ? 0 : 2000;
+  options.keep_traces_below = args.report_dir.empty() ? 0 : kReportTraces;
   validate::ProgressLine progress("runs", validate::ProgressLine::StderrIsTerminal());
   options.progress = [&progress](std::size_t done, std::size_t total) { progress.Update(done, total); };
+  options.distribution = ProcessDistribution();
   const validate::ValidationResult r = validate::Validate(scenario, spec, options);
   progress.Finish();
+  return ReportValidation(args, r, spec, box_source, TrajectorySource(args, blocks));
+}
 
+void CheckValidateOutputs(const ValidateArgs& args) {
+  // Every output before the runs: a failing command leaves them all as they were.
+  if (!args.no_write) CheckOutput("the gains file", args.gains_path);
+  if (!args.junit_path.empty()) CheckOutput("--junit", args.junit_path);
+  if (!args.report_dir.empty()) CheckOutputDirectory("--report", args.report_dir);
+}
+
+int ReportValidation(const ValidateArgs& args, const validate::ValidationResult& r, const validate::Spec& spec,
+                     const std::string& box_source, const std::string& trajectory_source) {
+  const model::Gains& gains = r.scenario.gains;
   const auto& b = r.scenario.box;
   std::printf("pneumo validate %s: %s plant, %zu runs (1 nominal + %zu corners + %zu %s), seed %llu, "
               "%d threads, %.2f s\n",
@@ -244,18 +280,21 @@ int RunValidate(const ValidateArgs& args) {
               gains.model.mechanics.mass_kg * (1 - b.mass_rel), gains.model.mechanics.mass_kg * (1 + b.mass_rel));
   if (b.phi_abs_kg_per_s > 0)
     std::printf("box: phi also ± %.3g g/s absolute per chamber\n", 1e3 * b.phi_abs_kg_per_s);
-  std::printf("trajectory: %s, %zu segments, %.3g s\n", TrajectorySource(args, blocks).c_str(),
+  std::printf("trajectory: %s, %zu segments, %.3g s\n", trajectory_source.c_str(),
               r.scenario.trajectory.segments().size(), r.scenario.trajectory.duration_s());
   PrintSummary(r, spec);
+  if (!IsLeader()) return r.verdict.pass ? 0 : 1;  // rank 0 writes the files
 
   // The report and the JUnit file first, the gains file last: when one of them fails, the
   // gains file keeps its earlier validation block.
+  std::string report_path;
   if (!args.report_dir.empty()) {
     char hint[160];
     std::snprintf(hint, sizeof hint, "--plant %s --runs %zu --seed %llu --sampling %s", args.plant.c_str(),
                   args.runs, static_cast<unsigned long long>(args.seed), args.sampling.c_str());
     validate::ReportOptions ro{args.gains_path, box_source, args.command_line, hint, "gnuplot"};
     const validate::ReportOutcome out = validate::WriteReport(args.report_dir, r, spec, ro);
+    report_path = out.markdown_path;
     if (out.plots_ok)
       std::printf("wrote %s with %zu plots\n", out.markdown_path.c_str(), out.pngs.size());
     else
@@ -265,9 +304,26 @@ int RunValidate(const ValidateArgs& args) {
     validate::WriteJUnit(args.junit_path, r, spec, args.gains_path);
     std::printf("wrote %s\n", args.junit_path.c_str());
   }
+  if (args.junit_suite) *args.junit_suite = validate::ValidationSuite(r, spec, args.gains_path);
+  const nlohmann::json block = validate::ValidationBlock(r, spec, box_source);
   if (!args.no_write) {
-    validate::WriteValidationIntoGains(args.gains_path, validate::ValidationBlock(r, spec, box_source));
+    validate::WriteValidationIntoGains(args.gains_path, block);
     std::printf("wrote the validation block into %s\n", args.gains_path.c_str());
+  }
+  if (args.json) {
+    // The block as written into the gains file (verdict, counts, bound, aggregates, failing and
+    // worst runs), and where the other outputs went.
+    text.Restore();
+    std::cout << nlohmann::json{{"gains", args.gains_path},
+                                {"passed", r.verdict.pass},
+                                {"runs", r.verdict.runs},
+                                {"failures", r.verdict.failures},
+                                {"failure_probability_upper", r.verdict.failure_probability_upper},
+                                {"wrote_validation_block", !args.no_write},
+                                {"junit", PathOrNull(args.junit_path)},
+                                {"report", PathOrNull(report_path)},
+                                {"validation", block}}.dump()
+              << "\n";
   }
   return r.verdict.pass ? 0 : 1;
 }
@@ -289,14 +345,14 @@ Command AddValidateCommand(CLI::App* app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--spec", args->spec_path, "pneumo.spec/1 pass rule (default: built in, = data/spec_default.json)")
       ->check(CLI::ExistingFile);
-  auto* runs = cmd->add_option("--runs", args->runs, "random samples, besides the nominal and the 128 corners (default 1000)")
+  auto* runs = cmd->add_option("--runs", args->runs, "random samples, besides the nominal and the 128 corners")
       ->check(NotNegative())->check(CLI::Range(std::size_t{0}, std::size_t{10000000}));
   auto* seed = cmd->add_option("--seed", args->seed, "master seed: sample i uses a generator seeded from (seed, i)")->check(NotNegative());
-  cmd->add_option("--threads", args->threads, "worker threads (default: all cores); results do not depend on it")
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores); results do not depend on it")
       ->check(CLI::Range(0, 256));
   auto* sampling = cmd->add_option("--sampling", args->sampling, "random samples: lhs (Latin hypercube) or uniform")
       ->check(CLI::IsMember({"lhs", "uniform"}));
-  cmd->add_option("--report", args->report_dir, "directory for report.md and the PNG plots (or the replay's files)");
+  cmd->add_option("--report", args->report_dir, "directory for report.md and the figures, PNG and SVG (or the replay's files)");
   cmd->add_option("--junit", args->junit_path, "write JUnit XML: one test case per rule");
   cmd->add_option("--replay", args->replay, "rerun sample K alone; writes its time series and plots")->check(NotNegative());
   cmd->add_option("--falsify", args->falsify, "worst-case search over the box with this many simulations")->check(NotNegative())
@@ -305,6 +361,10 @@ Command AddValidateCommand(CLI::App* app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--rig", args->rig_path, "pneumo.rig/1 parameters for --plant rig")->check(CLI::ExistingFile);
   cmd->add_flag("--no-write", args->no_write, "do not write the validation block into the gains file");
+  cmd->add_flag("--json", args->json,
+                "print the validation block (verdict, counts, bound, aggregates, failing runs) and the "
+                "outputs as one JSON object; the text goes to stderr");
+  AddShardOptions(cmd, args.get());
   return {cmd, [args, plant, runs, seed, sampling] {
             args->given_plant = plant->count() > 0;
             args->given_runs = runs->count() > 0;
