@@ -190,7 +190,7 @@ void ApplyCoverage(IdentifyResult* r, const std::vector<PreparedLog>& prepared,
     r->coverage.operating = std::string("not assessed: ") + e.what();
     return;
   }
-  r->box = detail::WidenForCoverage(r->box, &r->coverage, o);
+  r->box = detail::WidenForCoverage(r->box, r->model, &r->coverage, o);
 }
 
 // One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
