@@ -254,6 +254,7 @@ int RunValidate(const ValidateArgs& args) {
   options.distribution = ProcessDistribution();
   const validate::ValidationResult r = validate::Validate(scenario, spec, options);
   progress.Finish();
+  text.Restore();  // ReportValidation sets the text aside itself (it serves --merge too)
   return ReportValidation(args, r, spec, box_source, TrajectorySource(args, blocks));
 }
 
@@ -266,6 +267,7 @@ void CheckValidateOutputs(const ValidateArgs& args) {
 
 int ReportValidation(const ValidateArgs& args, const validate::ValidationResult& r, const validate::Spec& spec,
                      const std::string& box_source, const std::string& trajectory_source) {
+  TextToStderr text(args.json);
   const model::Gains& gains = r.scenario.gains;
   const auto& b = r.scenario.box;
   std::printf("pneumo validate %s: %s plant, %zu runs (1 nominal + %zu corners + %zu %s), seed %llu, "
