@@ -47,7 +47,9 @@ file(GLOB PNEUMO_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sr
 # gains file it writes are built there), the metrics' JSON, the stale-block check, input checks.
 set(PNEUMO_CLI_REUSED ${PROJECT_SOURCE_DIR}/apps/pneumo/tune_command.cpp
     ${PROJECT_SOURCE_DIR}/apps/pneumo/metrics_output.cpp ${PROJECT_SOURCE_DIR}/apps/pneumo/verdicts.cpp
-    ${PROJECT_SOURCE_DIR}/apps/pneumo/input_checks.cpp)
+    ${PROJECT_SOURCE_DIR}/apps/pneumo/input_checks.cpp
+    # tune_command.cpp asks for the process group's distribution: none in Python (no MPI here).
+    ${PROJECT_SOURCE_DIR}/apps/pneumo/process_group.cpp)
 # NO_EXTRAS: no link-time optimization (minutes of serial LTRANS for a module that only calls the
 # stage libraries).
 pybind11_add_module(pneumo_python NO_EXTRAS ${PNEUMO_PYTHON_SOURCES} ${PNEUMO_CLI_REUSED})

@@ -9,6 +9,7 @@
 #include "arguments.hpp"
 #include "bindings.hpp"
 #include "json_convert.hpp"
+#include "threads.hpp"
 #include "pneumo/identify/identify.hpp"
 #include "pneumo/identify/report.hpp"
 #include "pneumo/model/atomic_file.hpp"
@@ -52,7 +53,7 @@ py::dict Identify(const py::list& log_args, const py::object& initial_arg, const
                   const py::object& box_out, const py::object& plot) {
   CheckRange("flow_degree", flow_degree, 0, 5);
   CheckRange("segment_length_s", segment_length_s, 0.01, 100.0);
-  CheckRange("threads", threads, 1, 64);
+  CheckRange("threads", threads, 0, 256);
   if (log_args.empty()) throw py::value_error("logs: give at least one pneumo.log/1 log");
   // Every input and every output before the fit, as the CLI.
   const std::string initial_name = NameOf(initial_arg, "initial");
@@ -79,7 +80,7 @@ py::dict Identify(const py::list& log_args, const py::object& initial_arg, const
   options.autodiff_segments = autodiff;
   options.flow_degree = flow_degree;
   options.segment_length_s = segment_length_s;
-  options.num_threads = threads;
+  options.num_threads = apps::ThreadsOrAllCores(threads);
 
   const std::string initial_sha256 = IsPath(initial_arg) ? identify::Sha256OfFile(initial_name) : std::string();
   identify::IdentifyResult result;

@@ -9,12 +9,15 @@
 #include "bindings.hpp"
 #include "input_checks.hpp"
 #include "json_convert.hpp"
+#include "threads.hpp"
 #include "verdicts.hpp"
 #include "pneumo/model/atomic_file.hpp"
 #include "pneumo/model/binding.hpp"
 #include "pneumo/model/certificate_block.hpp"
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/synthesize/synthesize.hpp"
+#include "pneumo/tune/proof.hpp"
+#include "pneumo/model/validation_block.hpp"
 
 namespace py = pybind11;
 
@@ -38,7 +41,7 @@ py::dict Synthesize(const py::object& model_arg, const py::object& box_arg, cons
   CheckRange("margin", margin, 0.0, 1e3);
   CheckRange("gap", gap, 1e-6, 0.5);
   CheckRange("pressure_margin_Pa", pressure_margin_Pa, 0.0, 1e7);
-  CheckRange("threads", threads, 1, 64);
+  CheckRange("threads", threads, 0, 256);
   const model::Model nominal = ModelArg(model_arg, "model");
   const model::UncertaintyBox box = box_arg.is_none() ? model::UncertaintyBox{} : BoxArg(box_arg, "box");
   const model::Trajectory trajectory = trajectory_arg.is_none()
@@ -59,7 +62,7 @@ py::dict Synthesize(const py::object& model_arg, const py::object& box_arg, cons
   o.search.sample_time_s = sample_time_s;
   o.search.u_max_V = u_max_V;
   o.bounds.gap_tolerance = gap;
-  o.bounds.threads = threads;
+  o.bounds.threads = apps::ThreadsOrAllCores(threads);
   if (verbose) o.progress = [](const std::string& line) { std::cerr << "synthesize: " << line << std::endl; };
 
   synthesize::SynthesizeResult r;
@@ -86,25 +89,33 @@ py::dict Synthesize(const py::object& model_arg, const py::object& box_arg, cons
   return ToPython(j);
 }
 
-py::dict CheckGains(const py::object& gains_arg, const py::object& box_arg, int threads) {
-  CheckRange("threads", threads, 1, 64);
+py::dict CheckGains(const py::object& gains_arg, const py::object& box_arg,
+                    const std::string& domain_name, int threads) {
+  CheckRange("threads", threads, 0, 256);
+  CheckMember("domain", domain_name, "paper", "tube");
   const std::string name = NameOf(gains_arg, "gains");
   const model::Gains gains = GainsArg(gains_arg, "gains");
   const std::optional<model::CertificateBlock> cert = model::CertificateOf(gains, name);
   // The box: box=, else the certificate's, else Table I; its fraction and domain the
-  // certificate's, else the whole box and the paper's state box (as the CLI).
+  // certificate's, else the whole box and `domain` around the validated trajectory (as the CLI).
   model::UncertaintyBox box;
   if (!box_arg.is_none())
     box = BoxArg(box_arg, "box");
   else if (cert)
     box = cert->box;
   const double fraction = cert ? cert->box_fraction : 1.0;
+  const auto validation = model::ValidationOf(gains, name);
+  const model::Trajectory trajectory = validation && validation->trajectory
+                                           ? *validation->trajectory
+                                           : model::PaperTrajectory(gains.model.geometry.stroke_m);
   const synthesize::Domain domain =
       cert ? synthesize::DomainFromJson(cert->domain, name, "/certificate/domain")
-           : synthesize::PaperDomain(gains.model, model::PaperTrajectory(gains.model.geometry.stroke_m));
+           : tune::ProofDomain(domain_name == "paper" ? synthesize::DomainKind::kPaper
+                                                      : synthesize::DomainKind::kTube,
+                               gains.model, box, trajectory, gains.controller);
   const std::vector<std::string> stale = apps::StaleBlocks(gains, name);
   synthesize::BoundsOptions options;
-  options.threads = threads;
+  options.threads = apps::ThreadsOrAllCores(threads);
   synthesize::Certificate c;
   {
     py::gil_scoped_release release;
@@ -121,7 +132,7 @@ py::dict CheckGains(const py::object& gains_arg, const py::object& box_arg, int 
 
 void RegisterSynthesize(py::module_& m) {
   m.def("synthesize", &Synthesize, py::arg("model"), py::kw_only(), py::arg("box") = py::none(),
-        py::arg("trajectory") = py::none(), py::arg("domain") = "paper", py::arg("solver") = "nlopt",
+        py::arg("trajectory") = py::none(), py::arg("domain") = "tube", py::arg("solver") = "nlopt",
         py::arg("objective") = "accuracy", py::arg("u_max_V") = 10.0, py::arg("sample_time_s") = 0.004,
         py::arg("margin") = 0.10, py::arg("gap") = 0.05, py::arg("pressure_margin_Pa") = 0.3e5,
         py::arg("threads") = 2, py::arg("output") = py::none(), py::arg("verbose") = false,
@@ -132,6 +143,7 @@ the paper's; output: also write the gains file; verbose: progress on stderr).
 Returns `pneumo synthesize --json`'s dict (found, full_box_feasible, box_fraction, message;
 when found: controller, certificate, solver and "gains", the pneumo.gains/1 dict).)");
   m.def("check_gains", &CheckGains, py::arg("gains"), py::kw_only(), py::arg("box") = py::none(),
+        py::arg("domain") = "tube",
         py::arg("threads") = 2,
         R"(Recomputes the certified bounds of a gains file (path or dict), as `pneumo check-gains`.
 

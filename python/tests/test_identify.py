@@ -81,7 +81,7 @@ class Identify(unittest.TestCase):
         with self.assertRaises(ValueError):
             pneumo.identify(LOGS, initial=data("nominal_model.json"), dead_volumes="loose")
         with self.assertRaises(ValueError):
-            pneumo.identify(LOGS, initial=data("nominal_model.json"), threads=0)
+            pneumo.identify(LOGS, initial=data("nominal_model.json"), threads=-1)
 
 
 if __name__ == "__main__":
