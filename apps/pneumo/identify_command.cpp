@@ -117,6 +117,18 @@ int RunIdentify(const IdentifyArgs& args) {
   std::vector<std::string> plots;
   if (fitted && !args.plot_dir.empty())
     plots = identify::WritePlots(result, logs, flows, options, args.plot_dir, validation);
+  // A fit can leave a flow function wrong where no data reach (psi < 0 near supply, from logs
+  // without a bench): every reader would refuse that model, so it is not written.
+  if (result.ok()) {
+    try {
+      (void)model::ModelFromJson(model::ToJson(result.model), args.output);
+    } catch (const std::exception& e) {
+      std::cerr << "pneumo identify: the fitted model breaks a rule of pneumo.model/1 where the data "
+                   "do not reach: " << e.what() << "; add a flow bench of that valve, or logs that "
+                   "visit those pressures (no model written)\n";
+      return 1;
+    }
+  }
   if (result.ok()) {
     model::StagedWrites outputs;
     outputs.Add(args.output, model::ToJson(result.model).dump(2) + "\n");

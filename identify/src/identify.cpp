@@ -190,7 +190,7 @@ void ApplyCoverage(IdentifyResult* r, const std::vector<PreparedLog>& prepared,
     r->coverage.operating = std::string("not assessed: ") + e.what();
     return;
   }
-  r->box = detail::WidenForCoverage(r->box, r->model, &r->coverage, o);
+  r->box = detail::WidenForCoverage(r->box, &r->coverage, o);
 }
 
 // One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
@@ -355,8 +355,7 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
   result.breakaway_ratio = detail::BreakawayRatio(result.model, prepared, masses);
   result.friction_rate = detail::DeriveFrictionRate(
       result.model, prepared, masses, result.breakaway_ratio * result.model.mechanics.dry_friction_N);
-  if (result.friction_rate.samples > 0)
-    result.box.dry_friction_rate_N_per_s = result.friction_rate.rate_N_per_s;
+  // Reported in fit.friction_rate, not yet the box's: see README (identify, the box).
 
   // 5. Status.
   std::ostringstream msg;

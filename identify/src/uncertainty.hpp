@@ -12,9 +12,8 @@ namespace pneumo::identify::detail {
 // mass: spread of the logs' masses around the nominal plus 2 sd; viscous and dry friction: the
 // larger of the logs-alone spread and 2 sd; phi, psi: 95th percentile of the flow residual
 // envelope (logs' smoothed equation error with the final model, and the bench data), psi relative
-// to |psi w| where |w| >= 0.2 u_max, phi as an absolute bound in kg/s (phi_abs_kg_per_s, with
-// phi_rel 0) where |w| < 0.05 u_max (phi crosses zero); dry_friction_rate_N_per_s is not
-// data-derived (the default is kept).
+// to |psi w| where |w| >= 0.2 u_max, phi relative to the peak |phi| where |w| < 0.05 u_max (phi
+// crosses zero); dry_friction_rate_N_per_s is not data-derived (the default is kept).
 model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<PreparedLog>& logs,
                                 const std::vector<BenchData>& bench,
                                 const std::vector<double>& masses_kg,

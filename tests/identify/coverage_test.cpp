@@ -71,21 +71,11 @@ TEST(Coverage, NearNullUncoveredByLargeDitherIsReportedWidenedAndCoveredByHolds)
       EXPECT_GE(f.operating_share, IdentifyOptions{}.coverage.decisive_share);
       EXPECT_NE(f.text.find("chamber N, |u| < 0.5 V, "), std::string::npos) << f.text;
     }
-  // The rule, on identify's absolute phi bound: phi_abs = max(2 x the covered envelope, the
-  // default box's 0.15 x the peak |phi| of the fitted model over [exhaust, supply]).
-  double peak = 0.0;
-  for (const auto* phi : {&with.model.flow.P.phi_kg_per_s, &with.model.flow.N.phi_kg_per_s})
-    for (int i = 0; i <= 60; ++i) {
-      const double p = with.model.exhaust_pressure_Pa +
-                       (with.model.supply_pressure_Pa - with.model.exhaust_pressure_Pa) * i / 60.0;
-      double value = 0.0;  // Horner in p / 1 bar
-      for (auto c = phi->rbegin(); c != phi->rend(); ++c) value = value * (p / 1e5) + *c;
-      peak = std::max(peak, std::abs(value));
-    }
-  EXPECT_EQ(without.box.phi_rel, 0.0);
-  EXPECT_DOUBLE_EQ(with.box.phi_abs_kg_per_s,
-                   std::max(2.0 * without.box.phi_abs_kg_per_s, model::UncertaintyBox{}.phi_rel * peak));
-  EXPECT_GT(with.box.phi_abs_kg_per_s, without.box.phi_abs_kg_per_s);
+  // The rule: phi_rel = min(0.95, max(2 x the covered envelope, the default box's 0.15)).
+  EXPECT_LT(without.box.phi_rel, 0.95);
+  EXPECT_DOUBLE_EQ(with.box.phi_rel,
+                   std::min(0.95, std::max(2.0 * without.box.phi_rel, model::UncertaintyBox{}.phi_rel)));
+  EXPECT_GT(with.box.phi_rel, without.box.phi_rel);
   EXPECT_EQ(with.model.fit.at("coverage").at("uncovered_near_null"), nlohmann::json::array({"N"}));
 
   // The suggestion, run: its dither and hold, 30 s instead of its 60 to keep the test short.

@@ -76,6 +76,20 @@ TEST(IdentifyCommand, WritesAModelThatReadsBackWithFitAndProvenance) {
 }
 
 // --trajectory is the coverage's operating trajectory; --no-coverage leaves the step out.
+// One log and no flow bench: the 17 kg log never reaches 7 bar in chamber P, and the fit's
+// psi_pos there comes out negative (formats.md forbids it). The model would be refused by every
+// reader, so identify says why and writes nothing, rather than a file nothing can load.
+TEST(IdentifyCommand, AModelItsReaderWouldRefuseIsNotWritten) {
+  const auto dir = TempDir();
+  const Output r = RunCommand(kPneumo + " identify " + kData + "/logs/tracking_17kg.csv --initial " +
+                              kData + "/nominal_model.json -o " + (dir / "model.json").string() +
+                              " 2>&1");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("breaks a rule of pneumo.model/1 where the data do not reach"));
+  EXPECT_THAT(r.out, HasSubstr("psi must be positive"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "model.json"));
+}
+
 TEST(IdentifyCommand, CoverageFollowsTrajectoryAndNoCoverageLeavesItOut) {
   const auto dir = TempDir();
   const std::string common = kPneumo + " identify " + kData + "/logs/tracking_17kg.csv --initial " +

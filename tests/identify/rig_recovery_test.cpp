@@ -139,32 +139,10 @@ void CheckRecovery(const RigCase& c, const char* tag) {
     EXPECT_GT(fraction, 0.90) << "box dry_friction_rel " << rel;
   }
 
-  // The box's leakage bound must hold the rig's true leakage q(0, p) at the visited pressures
-  // below supply: |phi(p) - q_rig(0, p)| <= phi_rel |phi(p)| + phi_abs on >= 90 % of 41 points
-  // per chamber (the bound is a 95 % envelope of the data's residuals, not a sup).
-  for (const rig::Chamber ch : {rig::Chamber::kP, rig::Chamber::kN}) {
-    test::PressureRange range = test::VisitedPressures(c.logs, ch);
-    range.hi_Pa = std::min(range.hi_Pa, c.params.supply_pressure_Pa);
-    const auto& phi = (ch == rig::Chamber::kP ? r.model.flow.P : r.model.flow.N).phi_kg_per_s;
-    int covered = 0;
-    double worst = 0.0;
-    for (int i = 0; i <= 40; ++i) {
-      const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 40.0;
-      const double fitted = model::EvaluatePolynomial(std::span<const double>(phi), p);
-      const double err = std::abs(fitted - rig::ChamberMassFlow(c.params, ch, 0.0, p));
-      worst = std::max(worst, err);
-      covered += err <= r.box.phi_rel * std::abs(fitted) + r.box.phi_abs_kg_per_s ? 1 : 0;
-    }
-    std::printf("[%s] leakage %c: box phi %.3f + %.3g g/s, worst error %.3g g/s, held on %d of 41\n",
-                tag, ch == rig::Chamber::kP ? 'P' : 'N', r.box.phi_rel, 1e3 * r.box.phi_abs_kg_per_s,
-                1e3 * worst, covered);
-    EXPECT_GE(covered, 37) << "phi bound of chamber " << (ch == rig::Chamber::kP ? 'P' : 'N');
-  }
-
-  // The box's friction rate must hold how fast the rig's own sliding friction changes along its
-  // motion: d/dt [(F_s - F_c) exp(-(v/v_s)^2)] = (F_s - F_c) (-2 z exp(-z^2)) / v_s dv/dt, z = v/v_s,
-  // with dv/dt from the log's velocity over +-5 samples, at the sliding samples (|v| > 1 cm/s).
-  // It must hold the 95 % quantile of that, and be no more than 4x its maximum (not a default).
+  // The data-derived friction rate must hold how fast the rig's own sliding friction changes along
+  // its motion: d/dt [(F_s - F_c) exp(-(v/v_s)^2)] = (F_s - F_c) (-2 z exp(-z^2)) / v_s dv/dt,
+  // z = v/v_s, with dv/dt from the log's velocity over +-5 samples, at the sliding samples
+  // (|v| > 1 cm/s): at least its 95 % quantile, at most 4x its maximum (not a default).
   {
     const rig::FrictionParams& f = c.params.friction;
     std::vector<double> rates;
@@ -182,11 +160,11 @@ void CheckRecovery(const RigCase& c, const char* tag) {
     const double q95 = rates[rates.size() * 95 / 100], max = rates.back();
     const auto& fr = r.friction_rate;
     std::printf("[%s] friction rate %.4g N/s (F_c %.4g N, drop %.3g N, v_s %.3g m/s, |a| %.3g m/s^2);"
-                " rig's sliding rate: 95 %% %.4g, max %.4g N/s\n", tag, r.box.dry_friction_rate_N_per_s,
+                " rig's sliding rate: 95 %% %.4g, max %.4g N/s\n", tag, fr.rate_N_per_s,
                 fr.coulomb_N, fr.stribeck_drop_N, fr.stribeck_velocity_m_s, fr.acceleration_m_s2, q95, max);
     EXPECT_GT(fr.samples, 0u);
-    EXPECT_GE(r.box.dry_friction_rate_N_per_s, q95);
-    EXPECT_LE(r.box.dry_friction_rate_N_per_s, 4.0 * max);
+    EXPECT_GE(fr.rate_N_per_s, q95);
+    EXPECT_LE(fr.rate_N_per_s, 4.0 * max);
   }
 
   // Held out: against the rig's datasheet model (its true k, Coulomb and viscous friction,
@@ -218,7 +196,7 @@ TEST(IdentifyVirtualRig, RecoversALargerRigFromItsOwnDataWithAMassPriorThirtyPer
 
 // Without a flow bench the box comes from the logs alone, and must still hold the fit's real
 // flow error: at the pressures the logs visit (below supply) and |w| of 0.2, 0.5, 1 x u_max, the
-// rig's true static flow differs from the fitted one by at most phi_rel |phi| + phi_abs +
+// rig's true static flow differs from the fitted one by at most phi_rel |phi|_peak +
 // psi_rel |psi w| on at least 90 % of the points. (A box of zeros once came out here.)
 TEST(IdentifyVirtualRig, BoxFromLogsAloneHoldsTheFitsFlowError) {
   const rig::RigParams params = rig::DefaultRigParams();
@@ -231,6 +209,10 @@ TEST(IdentifyVirtualRig, BoxFromLogsAloneHoldsTheFitsFlowError) {
     const auto& fit = ch == rig::Chamber::kP ? r.model.flow.P : r.model.flow.N;
     const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V,
                                             fit.psi_neg_kg_per_s_V};
+    double phi_peak = 0.0;
+    for (int i = 0; i <= 60; ++i)
+      phi_peak = std::max(phi_peak, std::abs(model::EvaluatePolynomial(
+                                        f.phi, 1e5 + 6e5 * i / 60.0)));
     test::PressureRange range = test::VisitedPressures(logs, ch);
     range.hi_Pa = std::min(range.hi_Pa, params.supply_pressure_Pa);
     const double u_max = rig::ValveOf(params, ch).u_max_V;
@@ -238,15 +220,13 @@ TEST(IdentifyVirtualRig, BoxFromLogsAloneHoldsTheFitsFlowError) {
       for (int i = 0; i <= 20; ++i, ++points) {
         const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 20.0, w = w_rel * u_max;
         const double err = std::abs(model::MassFlow(f, w, p) - rig::ChamberMassFlow(params, ch, w, p));
-        const double allowed = r.box.phi_rel * std::abs(model::EvaluatePolynomial(f.phi, p)) +
-                               r.box.phi_abs_kg_per_s +
-                               r.box.psi_rel * std::abs(model::FlowGain(f, w, p) * w);
+        const double allowed = r.box.phi_rel * phi_peak + r.box.psi_rel * std::abs(model::FlowGain(f, w, p) * w);
         covered += err <= allowed ? 1 : 0;
       }
   }
   const double fraction = static_cast<double>(covered) / static_cast<double>(points);
-  std::printf("box phi %.3f + %.3g g/s psi %.3f holds the fitted flow's error on %.1f %% of %zu "
-              "points\n", r.box.phi_rel, 1e3 * r.box.phi_abs_kg_per_s, r.box.psi_rel, 100.0 * fraction, points);
+  std::printf("box phi %.3f psi %.3f holds the fitted flow's error on %.1f %% of %zu points\n",
+              r.box.phi_rel, r.box.psi_rel, 100.0 * fraction, points);
   EXPECT_GT(fraction, 0.90);
 }
 

@@ -168,7 +168,8 @@ struct IdentifyResult {
   // (sd 41 % / 63 %)".
   bool dead_volumes_estimated{false};
   std::string dead_volumes_note;
-  // The box's dry_friction_rate_N_per_s from the logs: a Stribeck curve F_c + dF exp(-(v/v_s)^2)
+  // A data-derived bound on dry_friction_rate_N_per_s (reported in fit.friction_rate; the box
+  // keeps its default until tune passes on the data-derived box): a Stribeck curve F_c + dF exp(-(v/v_s)^2)
   // fitted to the sliding friction they show; the rate is its steepest slope dF sqrt(2/e) / v_s
   // times the 99 % |a| where it bends (dF: the fit's upper 2-sd end, at least the breakaway's
   // excess over F_c). samples 0: not derived.
