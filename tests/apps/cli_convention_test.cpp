@@ -5,7 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <cctype>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,9 +37,15 @@ const std::string kData = PNEUMO_SOURCE_DIR "/data";
 int JUnitFailures(const std::string& path) {
   std::ifstream f(path);
   const std::string xml((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  std::smatch m;
-  if (!std::regex_search(xml, m, std::regex("<testsuites [^>]*failures=\"([0-9]+)\""))) return -1;
-  return std::stoi(m[1]);
+  // (String search, not <regex>: GCC 12's <regex> trips -Wmaybe-uninitialized under ASan.)
+  const std::size_t tag = xml.find("<testsuites ");
+  if (tag == std::string::npos) return -1;
+  const std::size_t end = xml.find('>', tag);
+  const std::size_t at = xml.find(" failures=\"", tag);
+  if (at == std::string::npos || at > end) return -1;
+  const std::size_t digits = at + 11;
+  if (digits >= xml.size() || !std::isdigit(static_cast<unsigned char>(xml[digits]))) return -1;
+  return std::stoi(xml.substr(digits));
 }
 
 // 15 % of Table I, as in cli_test.cpp: small enough for the hand-tuned gains to run quickly.

@@ -3,7 +3,7 @@
 // command line); bad merges are one line naming the part and what is wrong.
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <algorithm>
 #include <sstream>
 #include <string>
 
@@ -31,10 +31,23 @@ std::string Slurp(const fs::path& path) {
 }
 
 // What differs between two runs of the same validation: how long it took, how it was typed.
-std::string WithoutTimes(std::string text) {
-  text = std::regex_replace(text, std::regex(R"( time="[0-9.e+-]+")"), "");
-  text = std::regex_replace(text, std::regex(R"(\| command \|[^\n]*\n)"), "");
-  return std::regex_replace(text, std::regex(R"(\| threads, wall time \|[^\n]*\n)"), "");
+// (String search, not <regex>: GCC 12's <regex> trips -Wmaybe-uninitialized under ASan.)
+std::string WithoutTimes(const std::string& text) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const std::size_t eol = std::min(text.find('\n', i), text.size());
+    std::string line = text.substr(i, eol - i);
+    i = eol + 1;
+    if (line.rfind("| command |", 0) == 0 || line.rfind("| threads, wall time |", 0) == 0) continue;
+    for (std::size_t at; (at = line.find(" time=\"")) != std::string::npos;) {
+      const std::size_t close = line.find('"', at + 7);
+      line.erase(at, (close == std::string::npos ? line.size() : close + 1) - at);
+    }
+    out += line;
+    if (eol < text.size()) out += '\n';
+  }
+  return out;
 }
 
 // `pneumo ARGS` run in `dir` (so that the paths it prints are the same for both runs).
