@@ -10,13 +10,14 @@
 namespace py = pybind11;
 
 namespace pneumo::python {
-namespace {
 
 py::array_t<double> Array(const std::vector<double>& v) {
   py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
   std::copy(v.begin(), v.end(), a.mutable_data());
   return a;
 }
+
+namespace {
 
 py::object ArrayOrNone(const std::vector<double>& v) {
   if (v.empty()) return py::none();

@@ -10,13 +10,18 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include "pneumo/model/flow_io.hpp"
 #include "pneumo/model/log_io.hpp"
 
 namespace pneumo::python {
+
+// A copy of `v` as a 1-D NumPy array (the columns of logs, traces and flow files).
+pybind11::array_t<double> Array(const std::vector<double>& v);
 
 pybind11::dict LogToDict(const model::RigLog& log);
 // Checked as a file is (the log is formatted and parsed again): FormatError naming `what`.

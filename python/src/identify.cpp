@@ -8,6 +8,7 @@
 
 #include "arguments.hpp"
 #include "bindings.hpp"
+#include "csv_dicts.hpp"
 #include "json_convert.hpp"
 #include "threads.hpp"
 #include "pneumo/identify/identify.hpp"
@@ -20,11 +21,6 @@ namespace py = pybind11;
 namespace pneumo::python {
 namespace {
 
-py::array_t<double> Array(const std::vector<double>& v) {
-  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
 
 // A log as identify's CLI reads it: checked against the initial model's stroke and supply.
 std::vector<identify::NamedLog> Logs(const py::list& items, const char* what, const model::Model& initial,

@@ -10,6 +10,7 @@
 #include "arguments.hpp"
 #include "bindings.hpp"
 #include "input_checks.hpp"
+#include "csv_dicts.hpp"
 #include "json_convert.hpp"
 #include "metrics_output.hpp"
 #include "pneumo/model/atomic_file.hpp"
@@ -25,11 +26,6 @@ namespace py = pybind11;
 namespace pneumo::python {
 namespace {
 
-py::array_t<double> Array(const std::vector<double>& v) {
-  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
 
 py::dict Simulate(const py::object& gains_arg, const std::string& plant_kind, std::optional<double> mass_kg,
                   bool ideal_sensors, std::uint64_t seed, const py::object& log_path,

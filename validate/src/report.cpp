@@ -22,15 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string F(const char* format, ...) __attribute__((format(printf, 1, 2)));
-std::string F(const char* format, ...) {
-  char buffer[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buffer, sizeof buffer, format, args);
-  va_end(args);
-  return buffer;
-}
+using detail::F;
 
 // Text for a Markdown table cell: '|' would end the cell.
 std::string Cell(std::string_view text) {

@@ -8,7 +8,6 @@
 #include "gnuplot.hpp"
 
 namespace pneumo::validate::detail {
-namespace {
 
 std::string F(const char* format, ...) __attribute__((format(printf, 1, 2)));
 std::string F(const char* format, ...) {
@@ -19,6 +18,8 @@ std::string F(const char* format, ...) {
   va_end(args);
   return buffer;
 }
+
+namespace {
 
 // A title of one or two plain-text lines: noenhanced, since it names files.
 std::string PlainTitle(const std::string& line1, const std::string& line2 = "") {

@@ -9,6 +9,9 @@
 
 namespace pneumo::validate::detail {
 
+// printf into a std::string (at most 511 characters), for the report's text and scripts.
+std::string F(const char* format, ...) __attribute__((format(printf, 1, 2)));
+
 // A run drawn in the time figures: a file with TraceDat's columns (t, e [mm], u [V], y_ref [mm],
 // y measured [mm], s), its line style and its key entry (enhanced text).
 struct TraceCurve {
