@@ -39,6 +39,12 @@ double BetaContinuedFraction(double a, double b, double x) {
   return h;
 }
 
+// std::lgamma writes the global signgam, a data race when threads judge at once; lgamma_r does not.
+double LogGamma(double x) {
+  int sign = 0;
+  return ::lgamma_r(x, &sign);
+}
+
 }  // namespace
 
 double RegularizedIncompleteBeta(double a, double b, double x) {
@@ -47,7 +53,7 @@ double RegularizedIncompleteBeta(double a, double b, double x) {
   if (x == 0.0) return 0.0;
   if (x == 1.0) return 1.0;
   // x^a (1 - x)^b / B(a, b), in logarithms to stay finite for large a, b.
-  const double log_front = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) +
+  const double log_front = LogGamma(a + b) - LogGamma(a) - LogGamma(b) + a * std::log(x) +
                            b * std::log1p(-x);
   const double front = std::exp(log_front);
   // The fraction converges fast for x < (a + 1) / (a + b + 2); use the symmetry otherwise.
