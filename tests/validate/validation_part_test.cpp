@@ -3,12 +3,14 @@
 // with the part and field named.
 #include "pneumo/validate/validation_part.hpp"
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -19,6 +21,7 @@
 #include "pneumo/model/json_io.hpp"
 #include "pneumo/validate/validation.hpp"
 #include "pneumo/validate/validation_json.hpp"
+#include "parallel_tasks.hpp"
 #include "support/test_dir.hpp"
 
 namespace pneumo::validate {
@@ -306,6 +309,98 @@ TEST(Distribution, ThreeRanksGiveEveryRankTheValidationOfOneProcess) {
       EXPECT_EQ(by_rank[r]->monte_carlo.traces[i].u_V, one.monte_carlo.traces[i].u_V) << r << " " << i;
     }
   }
+}
+
+// Runs body(rank) on `size` in-process ranks at once and joins them.
+template <typename Body>
+void OnRanks(int size, const Body& body) {
+  ThreadRanks group(size);
+  std::vector<std::thread> ranks;
+  for (int r = 0; r < size; ++r)
+    ranks.emplace_back([&, r] {
+      const ThreadRank rank(&group, r);
+      body(rank);
+    });
+  for (std::thread& t : ranks) t.join();
+}
+
+TEST(Distribution, TasksRunOnTheirRankAndEveryRankGetsEveryResult) {
+  constexpr std::size_t kTasks = 7;
+  std::vector<std::vector<std::size_t>> ran(3);
+  std::vector<std::vector<std::string>> got(3);
+  OnRanks(3, [&](const Distribution& d) {
+    const auto r = static_cast<std::size_t>(d.rank());
+    std::mutex m;
+    got[r] = detail::RunTasks(kTasks, 2, &d, [&](std::size_t j) {
+      const std::lock_guard lock(m);
+      ran[r].push_back(j);
+      return "task " + std::to_string(j);
+    });
+  });
+  for (std::size_t r = 0; r < 3; ++r) {
+    std::sort(ran[r].begin(), ran[r].end());
+    std::vector<std::size_t> expected;
+    for (std::size_t j = r; j < kTasks; j += 3) expected.push_back(j);
+    EXPECT_EQ(ran[r], expected) << "rank " << r << " runs the positions j = r mod 3, once each";
+    ASSERT_EQ(got[r].size(), kTasks);
+    for (std::size_t j = 0; j < kTasks; ++j) EXPECT_EQ(got[r][j], "task " + std::to_string(j));
+  }
+}
+
+TEST(Distribution, ATaskThatThrowsThrowsOnEveryRankWithTheLowestPositionsMessage) {
+  std::vector<std::string> what(3);
+  OnRanks(3, [&](const Distribution& d) {
+    try {
+      detail::RunTasks(6, 1, &d, [](std::size_t j) -> std::string {
+        if (j == 4 || j == 5) throw std::invalid_argument("task " + std::to_string(j) + " failed");
+        return "fine";
+      });
+    } catch (const std::exception& e) {
+      what[static_cast<std::size_t>(d.rank())] = e.what();
+    }
+  });
+  EXPECT_EQ(what[1], "task 4 failed");  // its own exception
+  EXPECT_EQ(what[0], "task 4 failed (on process 1)");
+  EXPECT_EQ(what[2], "task 4 failed (on process 1)");  // not its own task 5: the lowest position
+  EXPECT_THROW(detail::RunTasks(6, 3, nullptr, [](std::size_t j) -> std::string {
+                 if (j == 2) throw std::invalid_argument("two");
+                 return "";
+               }),
+               std::invalid_argument);
+}
+
+TEST(Distribution, TheWorstCaseSearchIsTheSameOnAnyThreadsAndRanks) {
+  const Scenario s = ShortScenario();
+  const Spec spec = DefaultSpec();
+  ValidationOptions o;
+  o.sampling = Sampling();
+  o.threads = 1;
+  o.falsify_budget = 82;  // 4 chains of 21, 21, 20, 20 simulations: CRS2 (12 or 13) then SBPLX
+  const ValidationResult one = Validate(s, spec, o);
+  ASSERT_TRUE(one.worst_case);
+  EXPECT_EQ(one.worst_case->start_indices.size(), 4u);
+  EXPECT_LE(one.worst_case->simulations, 82u);
+  EXPECT_GE(one.worst_case->score, one.worst_case->start_score);
+  // The block less the thread count it records.
+  const auto block = [&](const ValidationResult& r) {
+    nlohmann::json b = ValidationBlock(r, spec, "b");
+    b.erase("threads");
+    return b.dump();
+  };
+  const std::string expected = block(one);
+  for (int threads : {2, 4}) {
+    ValidationOptions t = o;
+    t.threads = threads;
+    EXPECT_EQ(block(Validate(s, spec, t)), expected) << threads << " threads";
+  }
+  std::vector<std::string> by_rank(3);
+  OnRanks(3, [&](const Distribution& d) {
+    ValidationOptions mine = o;
+    mine.threads = 2;
+    mine.distribution = &d;
+    by_rank[static_cast<std::size_t>(d.rank())] = block(Validate(s, spec, mine));
+  });
+  for (std::size_t r = 0; r < 3; ++r) EXPECT_EQ(by_rank[r], expected) << "rank " << r;
 }
 
 }  // namespace

@@ -147,6 +147,8 @@ Falsified Falsify(const validate::Scenario& base, const model::ControllerSetting
   fo.budget = std::min(options.falsify_budget, std::max<std::size_t>(1, budget - std::min(budget, runs.size())));
   fo.seed = options.seed + round;
   fo.score = score;
+  fo.threads = mc.threads;
+  fo.distribution = options.distribution;
   const validate::FalsifyResult w = validate::FindWorstCase(current, runs, options.spec, fo);
   out.simulations += w.simulations;
   out.searched = w.simulations;

@@ -1,47 +1,12 @@
 #include "run_codec.hpp"
 
 #include <cstdint>
-#include <cstring>
-#include <stdexcept>
-#include <type_traits>
 
 namespace pneumo::validate::detail {
 namespace {
 
 // A member added to Metrics must travel too: EncodeShare and DecodeShare list each one.
 static_assert(sizeof(Metrics) == 10 * sizeof(double) + sizeof(std::size_t), "update the codec");
-
-template <typename T>
-void Put(std::string* out, T value) {
-  static_assert(std::is_trivially_copyable_v<T>);
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));
-  out->append(bytes, sizeof(T));
-}
-
-class Reader {
- public:
-  explicit Reader(const std::string& bytes) : bytes_(bytes) {}
-  template <typename T>
-  T Get() {
-    if (bytes_.size() - at_ < sizeof(T)) throw std::runtime_error("a distributed run's share is truncated");
-    T value;
-    std::memcpy(&value, bytes_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-    return value;
-  }
-  std::size_t Count() { return static_cast<std::size_t>(Get<std::uint64_t>()); }
-  std::string Text(std::size_t n) {
-    if (bytes_.size() - at_ < n) throw std::runtime_error("a distributed run's share is truncated");
-    std::string s = bytes_.substr(at_, n);
-    at_ += n;
-    return s;
-  }
-
- private:
-  const std::string& bytes_;
-  std::size_t at_{0};
-};
 
 void PutFloats(std::string* out, const std::vector<float>& v) {
   Put<std::uint64_t>(out, v.size());
@@ -56,6 +21,28 @@ std::vector<float> GetFloats(Reader* in) {
 
 }  // namespace
 
+void PutRunResult(std::string* out, const RunResult& r) {
+  const Metrics& m = r.metrics;
+  for (double x : {m.max_error_moves_m, m.max_error_m, m.steady_state_error_m, m.rms_error_m, m.du_rms_V,
+                   m.u_total_variation_V_per_s, m.vibration_rms_m_s, m.saturated_fraction,
+                   m.time_to_2sliding_s, m.sliding_fraction})
+    Put<double>(out, x);
+  Put<std::uint64_t>(out, m.samples);
+  Put<std::uint8_t>(out, r.stopped_at_end_stop ? 1 : 0);
+}
+
+RunResult GetRunResult(Reader* in) {
+  RunResult r;
+  Metrics& m = r.metrics;
+  for (double* x : {&m.max_error_moves_m, &m.max_error_m, &m.steady_state_error_m, &m.rms_error_m,
+                    &m.du_rms_V, &m.u_total_variation_V_per_s, &m.vibration_rms_m_s,
+                    &m.saturated_fraction, &m.time_to_2sliding_s, &m.sliding_fraction})
+    *x = in->Get<double>();
+  m.samples = in->Count();
+  r.stopped_at_end_stop = in->Get<std::uint8_t>() == 1;
+  return r;
+}
+
 std::string EncodeShare(const Share& s) {
   std::string out;
   Put<std::uint8_t>(&out, s.ok ? 1 : 0);
@@ -67,14 +54,8 @@ std::string EncodeShare(const Share& s) {
   Put<std::int32_t>(&out, s.threads);
   Put<std::uint64_t>(&out, s.positions.size());
   for (std::size_t k = 0; k < s.positions.size(); ++k) {
-    const Metrics& m = s.results[k].metrics;
     Put<std::uint64_t>(&out, s.positions[k]);
-    for (double x : {m.max_error_moves_m, m.max_error_m, m.steady_state_error_m, m.rms_error_m, m.du_rms_V,
-                     m.u_total_variation_V_per_s, m.vibration_rms_m_s, m.saturated_fraction,
-                     m.time_to_2sliding_s, m.sliding_fraction})
-      Put<double>(&out, x);
-    Put<std::uint64_t>(&out, m.samples);
-    Put<std::uint8_t>(&out, s.results[k].stopped_at_end_stop ? 1 : 0);
+    PutRunResult(&out, s.results[k]);
   }
   Put<std::uint64_t>(&out, s.trace_positions.size());
   for (std::size_t k = 0; k < s.trace_positions.size(); ++k) {
@@ -97,14 +78,7 @@ Share DecodeShare(const std::string& bytes) {
   const std::size_t n = in.Count();
   for (std::size_t k = 0; k < n; ++k) {
     s.positions.push_back(in.Count());
-    RunResult r;
-    Metrics& m = r.metrics;
-    for (double* x : {&m.max_error_moves_m, &m.max_error_m, &m.steady_state_error_m, &m.rms_error_m,
-                      &m.du_rms_V, &m.u_total_variation_V_per_s, &m.vibration_rms_m_s,
-                      &m.saturated_fraction, &m.time_to_2sliding_s, &m.sliding_fraction})
-      *x = in.Get<double>();
-    m.samples = in.Count();
-    r.stopped_at_end_stop = in.Get<std::uint8_t>() == 1;
+    const RunResult r = GetRunResult(&in);
     s.results.push_back(r);
   }
   const std::size_t t = in.Count();

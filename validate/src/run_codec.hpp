@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pneumo/validate/monte_carlo.hpp"
+#include "byte_codec.hpp"
 
 namespace pneumo::validate::detail {
 
@@ -20,6 +21,10 @@ struct Share {
   std::vector<std::size_t> trace_positions;     // the traces it kept
   std::vector<CompactTrace> traces;
 };
+
+// One run's result (its metrics and end-stop flag), as EncodeShare sends each.
+void PutRunResult(std::string* out, const RunResult& result);
+RunResult GetRunResult(Reader* in);
 
 std::string EncodeShare(const Share& share);
 // Throws std::runtime_error on bytes that EncodeShare did not write.

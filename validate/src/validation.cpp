@@ -24,6 +24,8 @@ ValidationResult Conclude(Scenario scenario, SamplePlan plan, MonteCarloResult m
   if (options.falsify_budget > 0) {
     FalsifyOptions f;
     f.budget = options.falsify_budget;
+    f.threads = options.threads;
+    f.distribution = options.distribution;
     f.seed = options.sampling.seed;
     worst_case = FindWorstCase(scenario, monte_carlo.runs, spec, f);
   }
