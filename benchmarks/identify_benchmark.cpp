@@ -4,6 +4,10 @@
 // 1.2 s on two threads of the 2-core machine).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <string>
+#include <vector>
+
 #include "pneumo/identify/identify.hpp"
 #include "pneumo/rig/experiments.hpp"
 
@@ -40,6 +44,49 @@ void BM_IdentifySixtySecondLog(benchmark::State& state) {
   state.counters["ok"] = ok ? 1.0 : 0.0;
 }
 BENCHMARK(BM_IdentifySixtySecondLog)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+// Issue 12's case: a 32/20 mm cylinder of 0.5 m stroke at 7 bar, two 60 s logs (P control and
+// PRBS dither, 17 and 27 kg) and the flow bench of valve P only, flow degree chosen by
+// cross-validation. Target: under 2 s on 2 cores (8.4 s of solver time when filed).
+void BM_IdentifyTwoLogsOneBenchedValve(benchmark::State& state) {
+  rig::RigParams params = rig::DefaultRigParams();
+  params.geometry.area_P_m2 = M_PI * 0.016 * 0.016;
+  params.geometry.area_N_m2 = M_PI * (0.016 * 0.016 - 0.010 * 0.010);
+  params.geometry.stroke_m = 0.5;
+  params.sensors.position_span_m = 0.5;
+  params.supply_pressure_Pa = 7.0e5;
+  std::vector<identify::NamedLog> logs;
+  for (const double mass_kg : {17.0, 27.0}) {
+    params.mass_kg = mass_kg;
+    rig::TrackingExperimentOptions o;
+    o.duration_s = 60.0;
+    o.seed = mass_kg == 17.0 ? 11 : 12;
+    logs.push_back({"rig_60s_" + std::to_string(static_cast<int>(mass_kg)) + "kg",
+                    rig::RecordTrackingExperiment(params, o), ""});
+  }
+  const std::vector<identify::NamedFlow> flows = {
+      {"bench_P", rig::RecordFlowBench(params, rig::Chamber::kP, rig::FlowBenchOptions{}),
+       identify::FlowChamber::kP, ""}};
+  const model::Model initial = rig::NominalModelOf(params);
+  identify::IdentifyOptions options;
+  options.num_threads = static_cast<int>(state.range(0));
+  identify::IdentifyResult r;
+  for (auto _ : state) {
+    r = identify::Identify(logs, initial, flows, options);
+    benchmark::DoNotOptimize(r.final_cost);
+  }
+  state.counters["samples"] = static_cast<double>(logs[0].log.size() + logs[1].log.size());
+  state.counters["solver_iterations"] = r.iterations;
+  state.counters["solve_s"] = r.solve_time_s;
+  state.counters["flow_degree"] = r.flow_degree;
+  state.counters["ok"] = r.ok() ? 1.0 : 0.0;
+}
+BENCHMARK(BM_IdentifyTwoLogsOneBenchedValve)
     ->Arg(1)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
