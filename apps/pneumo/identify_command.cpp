@@ -102,6 +102,7 @@ int RunIdentify(const IdentifyArgs& args) {
                                                         : identify::DeadVolumes::kAuto;
   options.autodiff_segments = args.autodiff;
   options.flow_degree = args.flow_degree;
+  options.valve_prior_rel = args.valve_prior_rel;
   options.segment_length_s = args.segment_length_s;
   options.num_threads = ThreadsOrAllCores(args.threads);
   identify::IdentifyResult result = identify::Identify(logs, initial, flows, options, validation);
@@ -161,6 +162,7 @@ int RunIdentify(const IdentifyArgs& args) {
     std::printf("stiction: the carriage holds up to %.4g N while stuck, %.3g x the Coulomb level "
                 "(fit.breakaway_friction_N; validation's model plant breaks loose there)\n",
                 result.breakaway_ratio * m.mechanics.dry_friction_N, result.breakaway_ratio);
+    if (!result.valve_prior_note.empty()) std::printf("valve prior: %s\n", result.valve_prior_note.c_str());
     if (!result.dead_volumes_note.empty())
       std::printf("dead volumes: %s\n", result.dead_volumes_note.c_str());
     PrintFit("fit:", result.logs);
@@ -210,6 +212,11 @@ Command AddIdentifyCommand(CLI::App* app) {
       "fixed: at the initial model's values; auto: estimated when the data determine them "
       "(relative sd < 10 %), else fixed, saying why; free: estimated")
       ->check(CLI::IsMember({"auto", "free", "fixed"}))
+      ->capture_default_str();
+  cmd->add_option("--valve-prior", args->valve_prior_rel,
+                  "with one valve benched: the other chamber's flows tied to its bench within this "
+                  "relative difference (valves of one type); 0: from the logs alone")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_flag("--free-dead-volumes", args->free_dead_volumes, "the same as --dead-volumes free")
       ->excludes(volumes);

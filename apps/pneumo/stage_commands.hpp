@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "pneumo/identify/identify.hpp"
 #include "pneumo/validate/junit.hpp"
 
 namespace pneumo::apps {
@@ -19,6 +20,7 @@ struct IdentifyArgs {
   std::vector<std::string> validate_on;
   bool free_dead_volumes{false};  // shorthand for dead_volumes "free"
   std::string dead_volumes{"fixed"};
+  double valve_prior_rel{identify::IdentifyOptions{}.valve_prior_rel};  // --valve-prior
   bool autodiff{false};
   std::string box_out;
   std::string plot_dir;

@@ -266,7 +266,17 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
     }
   }
 
-  // 2. Output error.
+  // 2. Output error (with one valve benched, the other tied to it: output_error.cpp).
+  bool benched[2] = {false, false};
+  for (const auto& b : bench) benched[b.chamber] = true;
+  if (benched[0] != benched[1] && options.valve_prior_rel > 0.0) {
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "chamber %c's flows tied to valve %c's bench within %.3g %% (one valve of the type "
+                  "benched; --valve-prior 0: from the logs alone)",
+                  benched[0] ? 'N' : 'P', benched[0] ? 'P' : 'N', 100.0 * options.valve_prior_rel);
+    result.valve_prior_note = note;
+  }
   detail::OutputErrorFit fit(prepared, bench, initial, scaling, ee.parameters, options);
   const detail::SolveReport report = fit.Solve();
   result.iterations = report.iterations;
@@ -402,6 +412,7 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
         {"huber_threshold", options.huber_threshold}, {"mass_prior_rel", options.mass_prior_rel},
         {"sliding_velocity_fraction", options.sliding_velocity_fraction},
         {"flow_bench_rel_sigma", options.flow_bench_rel_sigma},
+        {"valve_prior_rel", options.valve_prior_rel},
         {"max_iterations", options.max_iterations},
         {"function_tolerance", options.function_tolerance},
         {"prediction_horizon_s", options.prediction_horizon_s}}}};

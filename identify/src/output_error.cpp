@@ -42,6 +42,41 @@ std::vector<int> OutputErrorFit::Impl::SharedSizes() const {
   return s;
 }
 
+namespace {
+
+// With one valve benched and valve_prior_rel > 0, the other chamber's flows are tied to the
+// benched one's (SameValveCost) over the bench's pressures, sigma = valve_prior_rel times each
+// part's peak |f| there at the start (the start fitted the bench).
+void AddSameValvePrior(const std::vector<BenchData>& bench, double valve_prior_rel, const Scaling& s,
+                       Parameters* P, ceres::Problem* problem) {
+  bool benched[2] = {false, false};
+  double lo = 1e300, hi = -1e300;
+  for (const auto& b : bench) benched[b.chamber] = true;
+  if (valve_prior_rel <= 0.0 || benched[0] == benched[1]) return;
+  const int known = benched[0] ? 0 : 1, other = 1 - known;
+  for (const auto& b : bench)
+    for (double p : b.p_Pa) lo = std::min(lo, p), hi = std::max(hi, p);
+  auto* prior = new SameValveCost{s.degree, {}, {}};
+  for (int i = 0; i <= 20; ++i) prior->z.push_back(s.z(lo + (hi - lo) * i / 20.0));
+  const int n = s.degree + 1;
+  for (int part = 0; part < 3; ++part) {
+    double peak = 0.0;
+    for (double zi : prior->z) {
+      double v = 0.0, power = 1.0;
+      for (int j = 0; j < n; ++j, power *= zi) v += P->flow[known][part * n + j] * power;
+      peak = std::max(peak, std::abs(v));
+    }
+    prior->inverse_sigma[part] = peak > 0.0 ? 1.0 / (valve_prior_rel * peak) : 0.0;
+  }
+  auto* cost = new ceres::DynamicAutoDiffCostFunction<SameValveCost, kFlowStride>(prior);
+  cost->AddParameterBlock(int(P->flow[other].size()));
+  cost->AddParameterBlock(int(P->flow[known].size()));
+  cost->SetNumResiduals(prior->num_residuals());
+  problem->AddResidualBlock(cost, nullptr, P->flow[other].data(), P->flow[known].data());
+}
+
+}  // namespace
+
 OutputErrorFit::OutputErrorFit(const std::vector<PreparedLog>& logs,
                                const std::vector<BenchData>& bench, const model::Model& initial,
                                const Scaling& scaling, const Parameters& start,
@@ -176,6 +211,7 @@ OutputErrorFit::OutputErrorFit(const std::vector<PreparedLog>& logs,
     cost->SetNumResiduals(f->num_residuals());
     problem.AddResidualBlock(cost, nullptr, P.flow[b.chamber].data());
   }
+  AddSameValvePrior(bench, options.valve_prior_rel, *s, &P, &problem);
 }
 
 OutputErrorFit::~OutputErrorFit() = default;

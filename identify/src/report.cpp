@@ -41,6 +41,7 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
                             {"stribeck_velocity_m_s", r.friction_rate.stribeck_velocity_m_s},
                             {"acceleration_m_s2", r.friction_rate.acceleration_m_s2},
                             {"sliding_samples", r.friction_rate.samples}};
+  if (!r.valve_prior_note.empty()) fit["valve_prior"] = r.valve_prior_note;
   if (!r.dead_volumes_note.empty())
     fit["dead_volumes"] = {{"estimated", r.dead_volumes_estimated}, {"note", r.dead_volumes_note}};
   fit["degree_criterion"] =

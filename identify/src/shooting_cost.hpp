@@ -185,6 +185,30 @@ struct FlowShapeCost {
   }
 };
 
+// One valve benched, the other of the same type: the unbenched chamber's flow functions, in its
+// own valve input w, near the benched one's. Per point and part (phi, psi+, psi-):
+// (f_other - f_benched)(z) * inverse_sigma[part], sigma the difference expected at each
+// pressure. p[0]: other, p[1]: benched.
+struct SameValveCost {
+  int degree;
+  std::vector<double> z;
+  double inverse_sigma[3];
+  int num_residuals() const { return static_cast<int>(z.size()) * 3; }
+  template <typename T>
+  bool operator()(T const* const* p, T* r) const {
+    const int n = degree + 1;
+    int k = 0;
+    for (double zi : z)
+      for (int part = 0; part < 3; ++part) {
+        T d(0.0);
+        double power = 1.0;
+        for (int j = 0; j < n; ++j, power *= zi) d += (p[0][part * n + j] - p[1][part * n + j]) * T(power);
+        r[k++] = d * T(inverse_sigma[part]);
+      }
+    return true;
+  }
+};
+
 // Flow-bench points of one chamber: (q(w, p) - qm) / sigma with the Huber loss.
 struct FlowBenchCost {
   const Scaling* s;

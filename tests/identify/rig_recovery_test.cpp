@@ -230,5 +230,55 @@ TEST(IdentifyVirtualRig, BoxFromLogsAloneHoldsTheFitsFlowError) {
   EXPECT_GT(fraction, 0.90);
 }
 
+// Near-null flow error of a chamber: max over the range of |phi_fit(p) - q_rig(0, p)|, relative to
+// the rig's largest |q(w, p)| there (StaticFlowError's scale).
+double NullFlowError(const model::ChamberFlow& fit, const rig::RigParams& params, rig::Chamber ch,
+                     const test::PressureRange& range) {
+  const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V, fit.psi_neg_kg_per_s_V};
+  const double u_max = rig::ValveOf(params, ch).u_max_V;
+  double err = 0.0, scale = 0.0;
+  for (int i = 0; i <= 40; ++i) {
+    const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 40.0;
+    err = std::max(err, std::abs(model::MassFlow(f, 0.0, p) - rig::ChamberMassFlow(params, ch, 0.0, p)));
+    for (double w : {-u_max, u_max}) scale = std::max(scale, std::abs(rig::ChamberMassFlow(params, ch, w, p)));
+  }
+  return err / scale;
+}
+
+// Two servodistributors of one type differ a little (the default rig's N valve has 4 % less
+// conductance and b = 0.32 against 0.30): with only valve P benched, tying chamber N's flows to
+// P's bench (valve_prior_rel) brings N's static flow (RMS over the visited pressures and seven
+// inputs) and its near-null flow closer to the rig's truth than the logs alone give.
+TEST(IdentifyVirtualRig, TheBenchedValveHelpsTheUnbenchedChamber) {
+  const rig::RigParams params = rig::DefaultRigParams();
+  const std::vector<NamedLog> logs = {test::RigTrackingLog(params, 17.0, 1.1, 20.0, 2),
+                                      test::RigTrackingLog(params, 27.0, 0.9, 20.0, 1)};
+  std::vector<NamedFlow> bench_P = test::RigFlowBench(params);
+  bench_P.resize(1);
+  ASSERT_EQ(bench_P[0].chamber, FlowChamber::kP);
+  IdentifyOptions alone;
+  alone.valve_prior_rel = 0.0;
+  const IdentifyOptions tied;  // the default
+  ASSERT_GT(tied.valve_prior_rel, 0.0);
+  const IdentifyResult a = Identify(logs, test::PerturbedInitial(params), bench_P, alone);
+  const IdentifyResult t = Identify(logs, test::PerturbedInitial(params), bench_P, tied);
+  ASSERT_TRUE(a.ok()) << a.message;
+  ASSERT_TRUE(t.ok()) << t.message;
+  test::PressureRange range = test::VisitedPressures(logs, rig::Chamber::kN);
+  range.hi_Pa = std::min(range.hi_Pa, params.supply_pressure_Pa);
+  const auto N = rig::Chamber::kN;
+  const double rms_alone = test::StaticFlowRmsError(a.model.flow.N, params, N, range);
+  const double rms_tied = test::StaticFlowRmsError(t.model.flow.N, params, N, range);
+  const double null_alone = NullFlowError(a.model.flow.N, params, N, range);
+  const double null_tied = NullFlowError(t.model.flow.N, params, N, range);
+  std::printf("chamber N (unbenched), of its peak flow: static RMS %.2f %% alone, %.2f %% tied to P's "
+              "bench; near null %.2f %% -> %.2f %%; worst point %.1f %% -> %.1f %%\n",
+              100 * rms_alone, 100 * rms_tied, 100 * null_alone, 100 * null_tied,
+              100 * test::StaticFlowError(a.model.flow.N, params, N, range),
+              100 * test::StaticFlowError(t.model.flow.N, params, N, range));
+  EXPECT_LT(rms_tied, rms_alone);
+  EXPECT_LT(null_tied, 0.5 * null_alone);
+}
+
 }  // namespace
 }  // namespace pneumo::identify

@@ -97,4 +97,24 @@ inline double StaticFlowError(const model::ChamberFlow& fit, const rig::RigParam
   return err / scale;
 }
 
+// StaticFlowError's grid, as the RMS of the error over the largest |q_rig|: the fit as a whole,
+// where the maximum picks the one point the polynomial form misses most.
+inline double StaticFlowRmsError(const model::ChamberFlow& fit, const rig::RigParams& params,
+                                 rig::Chamber chamber, const PressureRange& range) {
+  const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V,
+                                          fit.psi_neg_kg_per_s_V};
+  const double u_max = rig::ValveOf(params, chamber).u_max_V;
+  double sum = 0.0, scale = 0.0;
+  int n = 0;
+  for (double w_rel : {-1.0, -0.5, -0.2, 0.0, 0.2, 0.5, 1.0})
+    for (int i = 0; i <= 40; ++i, ++n) {
+      const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 40.0;
+      const double truth = rig::ChamberMassFlow(params, chamber, w_rel * u_max, p);
+      const double e = model::MassFlow(f, w_rel * u_max, p) - truth;
+      sum += e * e;
+      scale = std::max(scale, std::abs(truth));
+    }
+  return std::sqrt(sum / n) / scale;
+}
+
 }  // namespace pneumo::test

@@ -92,6 +92,11 @@ struct IdentifyOptions {
   // Bench accuracy relative to the file's largest |qm|; 0: estimated from the bench's own scatter
   // (1 % when it has too few points per input for that).
   double flow_bench_rel_sigma{0.0};
+  // One valve benched: the other valve is of the same type and differs a little, so the
+  // unbenched chamber's flow functions are tied to the benched one's (in each valve's own input)
+  // with this relative difference (of each part's peak, at each pressure of the bench), in the
+  // output-error fit; 0: no tie.
+  double valve_prior_rel{0.05};
   // Segment residuals differentiated by Ceres' autodiff (jets through eq. 1-4 and the RK4 steps)
   // instead of the analytic forward sensitivities: the same Jacobian, about ten times slower.
   bool autodiff_segments{false};
@@ -168,6 +173,8 @@ struct IdentifyResult {
   // (sd 41 % / 63 %)".
   bool dead_volumes_estimated{false};
   std::string dead_volumes_note;
+  // With one valve benched: which chamber was tied to the benched valve's flows, and how closely.
+  std::string valve_prior_note;
   // A data-derived bound on dry_friction_rate_N_per_s (reported in fit.friction_rate; the box
   // keeps its default until tune passes on the data-derived box): a Stribeck curve F_c + dF exp(-(v/v_s)^2)
   // fitted to the sliding friction they show; the rate is its steepest slope dF sqrt(2/e) / v_s
