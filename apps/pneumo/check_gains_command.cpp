@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "stage_commands.hpp"
 #include "threads.hpp"
 #include "verdicts.hpp"
 #include "pneumo/model/binding.hpp"
@@ -17,16 +18,8 @@
 #include "pneumo/tune/proof.hpp"
 
 namespace pneumo::apps {
-namespace {
 
-struct CheckArgs {
-  std::string gains_path, box_path;
-  std::string domain{"tube"};  // for a file without a certificate
-  bool json{false};
-  int threads{2};
-};
-
-int RunCheckGains(const CheckArgs& a) {
+int RunCheckGains(const CheckGainsArgs& a) {
   const model::Gains gains = model::ReadGains(a.gains_path);
   const std::optional<model::CertificateBlock> cert = model::CertificateOf(gains, a.gains_path);
   // The box: --box, else the certificate's, else Table I. The box fraction: the certificate's,
@@ -98,10 +91,8 @@ int RunCheckGains(const CheckArgs& a) {
   return c.holds && fresh ? 0 : 1;
 }
 
-}  // namespace
-
 Command AddCheckGainsCommand(CLI::App* app) {
-  auto args = std::make_shared<CheckArgs>();
+  auto args = std::make_shared<CheckGainsArgs>();
   CLI::App* cmd = app->add_subcommand(
       "check-gains",
       "Recompute certified C, K_m, K_M for a gains file (its certificate's domain and box, or\n"

@@ -1,5 +1,6 @@
-// The stage commands as functions, so that `pneumo pipeline` runs exactly what the individual
-// commands run: each takes its parsed arguments and returns the process exit code.
+// The stage commands as functions, so that `pneumo pipeline` and the Python module (python/src)
+// run exactly what the individual commands run: each takes its parsed arguments, prints what the
+// command prints (with json, its one JSON document on std::cout) and returns the exit code.
 #pragma once
 
 #include <cstdint>
@@ -45,9 +46,21 @@ struct SynthesizeArgs {
   double pressure_margin_Pa{0.3e5};
   int threads{2};
   bool json{false};
+  bool progress{true};  // the branch and bound's progress lines on stderr
 };
 
 int RunSynthesize(const SynthesizeArgs& args);
+
+// pneumo check-gains: exit 0 when eq. 18 and |u| <= u_max hold and the file's blocks still bind
+// its gains, 1 when not.
+struct CheckGainsArgs {
+  std::string gains_path, box_path;
+  std::string domain{"tube"};  // for a file without a certificate
+  bool json{false};
+  int threads{2};
+};
+
+int RunCheckGains(const CheckGainsArgs& args);
 
 // pneumo validate: exit 0 pass, 1 fail.
 struct ValidateArgs {
@@ -80,6 +93,8 @@ struct ValidateArgs {
 };
 
 int RunValidate(const ValidateArgs& args);
+// The command as a user would type it again (the flags that matter): the report records it.
+std::string ValidateCommandLine(const ValidateArgs& args);
 
 // pneumo tune: exit 0 when the tuned gains pass validation over the whole box (and the
 // envelope), 1 when they do not (the gains file is written either way).

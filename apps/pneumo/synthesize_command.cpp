@@ -52,7 +52,8 @@ int RunSynthesize(const SynthesizeArgs& a) {
   o.search.u_max_V = a.u_max_V;
   o.bounds.gap_tolerance = a.gap;
   o.bounds.threads = ThreadsOrAllCores(a.threads);
-  o.progress = [](const std::string& line) { std::cerr << "synthesize: " << line << std::endl; };
+  if (a.progress)
+    o.progress = [](const std::string& line) { std::cerr << "synthesize: " << line << std::endl; };
 
   const synthesize::SynthesizeResult r = synthesize::Synthesize(nominal, box, trajectory, o);
   if (r.found) model::WriteGains(a.output_path, r.gains);

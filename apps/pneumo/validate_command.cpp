@@ -38,28 +38,6 @@ nlohmann::json PathOrNull(const std::string& path) {
 
 std::string Percent(double x) { return std::to_string(static_cast<int>(std::lround(100 * x))); }
 
-// The command as a user would type it again (the flags that matter, with their values).
-std::string CommandLine(const ValidateArgs& a) {
-  std::string c = "pneumo validate " + a.gains_path;
-  if (a.merge.empty()) c += " --plant " + a.plant;  // a merge runs what its parts say
-  if (!a.box_path.empty()) c += " --box " + a.box_path;
-  if (!a.spec_path.empty()) c += " --spec " + a.spec_path;
-  if (a.merge.empty())
-    c += " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed) + " --sampling " + a.sampling;
-  if (a.threads > 0) c += " --threads " + std::to_string(a.threads);
-  if (a.falsify > 0) c += " --falsify " + std::to_string(a.falsify);
-  if (a.replay) c += " --replay " + std::to_string(*a.replay);
-  if (!a.trajectory_path.empty()) c += " --trajectory " + a.trajectory_path;
-  if (!a.rig_path.empty()) c += " --rig " + a.rig_path;
-  if (!a.report_dir.empty()) c += " --report " + a.report_dir;
-  if (!a.junit_path.empty()) c += " --junit " + a.junit_path;
-  if (a.no_write) c += " --no-write";
-  if (!a.shard.empty()) c += " --shard " + a.shard + " -o " + a.part_output;
-  if (!a.merge.empty()) c += " --merge";
-  for (const std::string& part : a.merge) c += " " + part;
-  return c;
-}
-
 // The gains file's two blocks, read once (std::nullopt when absent).
 struct Blocks {
   std::optional<model::CertificateBlock> certificate;
@@ -229,6 +207,27 @@ int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec
 
 }  // namespace
 
+std::string ValidateCommandLine(const ValidateArgs& a) {
+  std::string c = "pneumo validate " + a.gains_path;
+  if (a.merge.empty()) c += " --plant " + a.plant;  // a merge runs what its parts say
+  if (!a.box_path.empty()) c += " --box " + a.box_path;
+  if (!a.spec_path.empty()) c += " --spec " + a.spec_path;
+  if (a.merge.empty())
+    c += " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed) + " --sampling " + a.sampling;
+  if (a.threads > 0) c += " --threads " + std::to_string(a.threads);
+  if (a.falsify > 0) c += " --falsify " + std::to_string(a.falsify);
+  if (a.replay) c += " --replay " + std::to_string(*a.replay);
+  if (!a.trajectory_path.empty()) c += " --trajectory " + a.trajectory_path;
+  if (!a.rig_path.empty()) c += " --rig " + a.rig_path;
+  if (!a.report_dir.empty()) c += " --report " + a.report_dir;
+  if (!a.junit_path.empty()) c += " --junit " + a.junit_path;
+  if (a.no_write) c += " --no-write";
+  if (!a.shard.empty()) c += " --shard " + a.shard + " -o " + a.part_output;
+  if (!a.merge.empty()) c += " --merge";
+  for (const std::string& part : a.merge) c += " " + part;
+  return c;
+}
+
 int RunValidate(const ValidateArgs& args) {
   const model::Gains gains = model::ReadGains(args.gains_path);
   if (!args.merge.empty()) return RunValidateMerge(args, gains);
@@ -372,7 +371,7 @@ Command AddValidateCommand(CLI::App* app) {
             args->given_runs = runs->count() > 0;
             args->given_seed = seed->count() > 0;
             args->given_sampling = sampling->count() > 0;
-            args->command_line = CommandLine(*args);
+            args->command_line = ValidateCommandLine(*args);
             return RunValidate(*args);
           }};
 }
