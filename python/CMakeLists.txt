@@ -43,12 +43,19 @@ set_target_properties(pneumo_model pneumo_rig pneumo_identify pneumo_synthesize 
                       pneumo_tune PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB PNEUMO_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-# The CLI's own code for what the module runs as the CLI does: tune's command (its JSON and the
-# gains file it writes are built there), the metrics' JSON, the stale-block check, input checks.
+# The CLI's own code for what the module runs as the CLI does: the stage commands (each chooses
+# its inputs' defaults, computes, writes its files and builds its `--json` document), the
+# metrics' JSON, the stale-block check, input checks.
 set(PNEUMO_CLI_REUSED ${PROJECT_SOURCE_DIR}/apps/pneumo/tune_command.cpp
+    ${PROJECT_SOURCE_DIR}/apps/pneumo/identify_command.cpp
+    ${PROJECT_SOURCE_DIR}/apps/pneumo/synthesize_command.cpp
+    ${PROJECT_SOURCE_DIR}/apps/pneumo/check_gains_command.cpp
+    ${PROJECT_SOURCE_DIR}/apps/pneumo/validate_command.cpp
+    ${PROJECT_SOURCE_DIR}/apps/pneumo/validate_shards.cpp
+    ${PROJECT_SOURCE_DIR}/apps/pneumo/text_to_stderr.cpp
     ${PROJECT_SOURCE_DIR}/apps/pneumo/metrics_output.cpp ${PROJECT_SOURCE_DIR}/apps/pneumo/verdicts.cpp
     ${PROJECT_SOURCE_DIR}/apps/pneumo/input_checks.cpp
-    # tune_command.cpp asks for the process group's distribution: none in Python (no MPI here).
+    # tune and validate ask for the process group's distribution: none in Python (no MPI here).
     ${PROJECT_SOURCE_DIR}/apps/pneumo/process_group.cpp)
 # NO_EXTRAS: no link-time optimization (minutes of serial LTRANS for a module that only calls the
 # stage libraries).

@@ -74,17 +74,19 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ignored);
 }
 
-std::string JsonFileArg(const py::handle& o, const std::string& what, JsonKind kind,
+std::string FileArg(const py::handle& o, const std::string& what, FileKind kind,
                         const TempDir& dir, const std::string& name) {
   if (IsPath(o)) return PathOf(o);
   const std::string path = dir.File(name);
   switch (kind) {
-    case JsonKind::kModel: model::WriteModel(path, ModelArg(o, what)); break;
-    case JsonKind::kBox: model::WriteBox(path, BoxArg(o, what)); break;
-    case JsonKind::kGains: model::WriteGains(path, GainsArg(o, what)); break;
-    case JsonKind::kTrajectory: model::WriteTrajectory(path, TrajectoryArg(o, what)); break;
-    case JsonKind::kSpec: model::WriteJsonFile(path, validate::ToJson(SpecArg(o, what))); break;
-    case JsonKind::kRig: model::WriteJsonFile(path, rig::ToJson(RigArg(o, what))); break;
+    case FileKind::kModel: model::WriteModel(path, ModelArg(o, what)); break;
+    case FileKind::kBox: model::WriteBox(path, BoxArg(o, what)); break;
+    case FileKind::kGains: model::WriteGains(path, GainsArg(o, what)); break;
+    case FileKind::kTrajectory: model::WriteTrajectory(path, TrajectoryArg(o, what)); break;
+    case FileKind::kSpec: model::WriteJsonFile(path, validate::ToJson(SpecArg(o, what))); break;
+    case FileKind::kRig: model::WriteJsonFile(path, rig::ToJson(RigArg(o, what))); break;
+    case FileKind::kLog: model::WriteLog(path, LogArg(o, what)); break;
+    case FileKind::kFlow: model::WriteFlow(path, FlowArg(o, what)); break;
   }
   return path;
 }

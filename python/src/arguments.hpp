@@ -48,12 +48,13 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-// The kinds of JSON file JsonFileArg writes.
-enum class JsonKind { kModel, kBox, kGains, kTrajectory, kSpec, kRig };
+// The kinds of file FileArg writes.
+enum class FileKind { kModel, kBox, kGains, kTrajectory, kSpec, kRig, kLog, kFlow };
 
 // A path for a file argument, for the CLI's code that reads files: the path itself, or the dict,
-// checked by the reader of `kind`, written as `name` into `dir`.
-std::string JsonFileArg(const pybind11::handle& o, const std::string& what, JsonKind kind,
+// checked by the reader of `kind`, written as `name` into `dir` (that path is then the name the
+// CLI's messages and JSON give it).
+std::string FileArg(const pybind11::handle& o, const std::string& what, FileKind kind,
                         const TempDir& dir, const std::string& name);
 
 // What the CLI's code prints on std::cout while this lives (one capture at a time).

@@ -49,12 +49,12 @@ py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::
   CheckRange("u_max_V", u_max_V, 0.1, 100.0);
   const TempDir dir;
   apps::TuneArgs a;
-  a.model_path = JsonFileArg(model_arg, "model", JsonKind::kModel, dir, "model.json");
-  a.box_path = JsonFileArg(box_arg, "box", JsonKind::kBox, dir, "box.json");
-  if (!trajectory.is_none()) a.trajectory_path = JsonFileArg(trajectory, "trajectory", JsonKind::kTrajectory, dir, "trajectory.json");
-  if (!spec.is_none()) a.spec_path = JsonFileArg(spec, "spec", JsonKind::kSpec, dir, "spec.json");
-  if (!rig.is_none()) a.rig_path = JsonFileArg(rig, "rig", JsonKind::kRig, dir, "rig.json");
-  if (!start.is_none()) a.start_path = JsonFileArg(start, "start", JsonKind::kGains, dir, "start.json");
+  a.model_path = FileArg(model_arg, "model", FileKind::kModel, dir, "model.json");
+  a.box_path = FileArg(box_arg, "box", FileKind::kBox, dir, "box.json");
+  if (!trajectory.is_none()) a.trajectory_path = FileArg(trajectory, "trajectory", FileKind::kTrajectory, dir, "trajectory.json");
+  if (!spec.is_none()) a.spec_path = FileArg(spec, "spec", FileKind::kSpec, dir, "spec.json");
+  if (!rig.is_none()) a.rig_path = FileArg(rig, "rig", FileKind::kRig, dir, "rig.json");
+  if (!start.is_none()) a.start_path = FileArg(start, "start", FileKind::kGains, dir, "start.json");
   a.output_path = output.is_none() ? dir.File("gains.json") : PathOf(output);
   a.plant = plant;
   a.domain = domain;

@@ -7,7 +7,7 @@ import unittest
 import numpy as np
 
 import pneumo
-from support import data, scratch
+from support import data, run_cli, scratch
 
 LOGS = [data("logs", "tracking_17kg.csv"), data("logs", "tracking_27kg.csv")]
 HELD_OUT = data("logs", "tracking_47kg_validation.csv")
@@ -20,9 +20,14 @@ class Identify(unittest.TestCase):
         cls.dir = scratch()
         cls.output = os.path.join(cls.dir.name, "model.json")
         cls.box_out = os.path.join(cls.dir.name, "box.json")
-        cls.r = pneumo.identify(LOGS, initial=data("nominal_model.json"),
-                                flows=[data("flow_bench_P.csv"), data("flow_bench_N.csv")],
+        flows = [data("flow_bench_P.csv"), data("flow_bench_N.csv")]
+        # The CLI first, then Python with the same options into the same files.
+        code, out = run_cli("identify", *LOGS, "--initial", data("nominal_model.json"), "--flow", *flows,
+                            "--validate-on", HELD_OUT, "-o", cls.output, "--box-out", cls.box_out, "--json")
+        cls.cli_code, cls.cli = code, json.loads(out)
+        cls.r = pneumo.identify(LOGS, initial=data("nominal_model.json"), flows=flows,
                                 validate_on=[HELD_OUT], output=cls.output, box_out=cls.box_out)
+        cls.model = pneumo.read_model(cls.output)
         with open(data("rig_default.json")) as f:
             cls.rig = json.load(f)
 
@@ -31,8 +36,33 @@ class Identify(unittest.TestCase):
         cls.dir.cleanup()
 
     def test_converges(self):
-        self.assertTrue(self.r["ok"], self.r["message"])
-        self.assertEqual(self.r["status"], "converged")
+        self.assertEqual(self.r["status"], "converged", self.r["message"])
+        self.assertEqual(self.cli_code, 0)
+
+    def test_returns_the_clis_json(self):
+        py, cli = json.loads(json.dumps(self.r)), json.loads(json.dumps(self.cli))
+        for j in (py, cli):
+            del j["fit"]["solver"]["time_s"]  # the one wall time in the document
+        # The covariance's square roots and correlations come out of ATLAS/Eigen with a summation
+        # order that follows the heap's alignment: the CLI itself, run with MALLOC_TOP_PAD_=12345,
+        # moves them by up to 1.2e-14 relative. They are compared to 1e-12; all else exactly.
+        covariance = {("fit", "parameters", "*", "std"), ("fit", "logs", "*", "mass_std_kg"),
+                      ("fit", "validation", "*", "mass_std_kg"), ("fit", "strong_correlations", "*", "rho")}
+        def pop_covariance(j):
+            out = {}
+            for section, items, _, key in covariance:
+                group = j[section][items]  # parameters by name, the others a list
+                for i, item in (group.items() if isinstance(group, dict) else enumerate(group)):
+                    out[(items, i, key)] = item.pop(key)
+            return out
+        py_cov, cli_cov = pop_covariance(py), pop_covariance(cli)
+        self.assertEqual(py, cli)
+        self.assertEqual(py_cov.keys(), cli_cov.keys())
+        for where, value in cli_cov.items():
+            if value is None:  # a parameter held fixed has no standard deviation
+                self.assertIsNone(py_cov[where], where)
+            else:
+                self.assertAlmostEqual(py_cov[where], value, delta=1e-12 * abs(value), msg=where)
 
     def test_masses_of_the_fitted_logs_within_2_percent(self):
         fits = self.r["fit"]["logs"]
@@ -46,19 +76,19 @@ class Identify(unittest.TestCase):
         self.assertAlmostEqual(f["mass_kg"], 47.0, delta=0.03 * 47.0)
 
     def test_polytropic_k_and_coulomb_friction_of_the_rig(self):
-        m = self.r["identified_model"]
+        m = self.model
         self.assertAlmostEqual(m["gas"]["polytropic_k"], self.rig["gas"]["polytropic_k"], delta=0.01 * 1.2)
         coulomb = self.rig["friction"]["coulomb_N"]
         self.assertAlmostEqual(m["mechanics"]["dry_friction_N"], coulomb, delta=0.05 * coulomb)
 
     def test_writes_the_model_and_the_box_it_returns(self):
         self.assertEqual(self.r["model"], self.output)
-        self.assertEqual(pneumo.read_model(self.output), self.r["identified_model"])
+        self.assertEqual(self.r["box_out"], self.box_out)
         self.assertEqual(pneumo.read_box(self.box_out), self.r["box"])
 
     def test_pressure_fit_of_the_returned_traces_agrees_with_the_reported_percent(self):
         log = pneumo.read_log(LOGS[1])
-        trace = pneumo.simulate_pressures(self.r["identified_model"], log)
+        trace = pneumo.simulate_pressures(self.model, log)
         self.assertEqual(trace["t_s"].shape, log["t_s"].shape)
         np.testing.assert_array_equal(trace["p_P_Pa"], log["p_P_Pa"])
         # NRMSE fit, 100 (1 - |p - p_model| / |p - mean p|), computed here from the traces.
@@ -72,10 +102,12 @@ class Identify(unittest.TestCase):
     def test_logs_as_dicts_give_the_same_masses(self):
         r = pneumo.identify([pneumo.read_log(p) for p in LOGS], initial=pneumo.read_model(data("nominal_model.json")),
                             flows=[data("flow_bench_P.csv"), data("flow_bench_N.csv")])
-        self.assertTrue(r["ok"])
+        self.assertEqual(r["status"], "converged")
+        self.assertNotIn("model", r)  # no output=: a temporary file
         for a, b in zip(r["fit"]["logs"], self.r["fit"]["logs"]):
             self.assertAlmostEqual(a["mass_kg"], b["mass_kg"], delta=1e-6 * b["mass_kg"])
-        self.assertEqual(r["fit"]["logs"][0]["name"], "logs[0]")
+        # A dict is named by the temporary file it was written to.
+        self.assertEqual(os.path.basename(r["fit"]["logs"][0]["name"]), "logs[0].csv")
 
     def test_bad_options_are_refused_before_the_fit(self):
         with self.assertRaises(ValueError):

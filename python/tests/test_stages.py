@@ -1,5 +1,5 @@
 """synthesize, check_gains and validate with the CLI's options; results checked against eq. 18
-and the Clopper-Pearson bound computed here, and against what the CLI writes."""
+and the Clopper-Pearson bound computed here, and against what the CLI prints and writes."""
 import json
 import os
 import shutil
@@ -16,14 +16,18 @@ def eq18(certificate, controller):
     return K_m * a_m - C, (K_m * a_M - C) - (K_M * a_m + C)
 
 
+def cli_json(test, expected_code, *args):
+    """The CLI's --json document for ARGS, after checking its exit code."""
+    code, out = run_cli(*args, "--json")
+    test.assertEqual(code, expected_code, args)
+    return json.loads(out)
+
+
 class CheckGains(unittest.TestCase):
-    def test_the_paper_gains_fail_eq_18_on_table_i_as_the_cli_says(self):
+    def test_the_paper_gains_fail_eq_18_on_table_i_and_python_returns_the_clis_json(self):
         r = pneumo.check_gains(data("gains_paper.json"), box=data("box_table1.json"))
-        code, out = run_cli("check-gains", data("gains_paper.json"), "--box", data("box_table1.json"), "--json")
-        self.assertEqual(code, 1)
-        self.assertFalse(r["ok"])
-        cli = json.loads(out)
-        self.assertEqual({k: r[k] for k in cli}, cli)
+        cli = cli_json(self, 1, "check-gains", data("gains_paper.json"), "--box", data("box_table1.json"))
+        self.assertEqual(r, cli)  # no wall time in this document
         first, twisting = eq18(r, pneumo.read_gains(data("gains_paper.json"))["controller"])
         self.assertAlmostEqual(r["conditions"]["alpha_m_Km_minus_C"], first, delta=1e-9 * abs(first))
         self.assertAlmostEqual(r["conditions"]["twisting_margin"], twisting, delta=1e-9 * abs(twisting))
@@ -33,16 +37,40 @@ class CheckGains(unittest.TestCase):
         self.assertAlmostEqual(r["K_m"]["lower"], 0.95 / 1.5, delta=1e-6)
         self.assertAlmostEqual(r["K_M"]["upper"], 1.05 / 0.5, delta=1e-6)
 
+    def test_a_dict_gives_what_its_file_gives(self):
+        gains = pneumo.read_gains(data("gains_paper.json"))
+        self.assertEqual(pneumo.check_gains(gains, domain="paper"),
+                         pneumo.check_gains(data("gains_paper.json"), domain="paper"))
+
 
 class SynthesizeAndValidate(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
+        cls.dir = scratch()
+        cls.output = os.path.join(cls.dir.name, "gains.json")
+        # The CLI first, then Python with the same options into the same file.
+        cls.args = [data("nominal_model.json"), "--box", data("box_table1.json"), "--domain", "tube",
+                    "--trajectory", data("trajectory_gentle.json"), "-o", cls.output]
+        code, out = run_cli("synthesize", *cls.args, "--json")
+        cls.cli_code, cls.cli = code, json.loads(out)
+        cls.cli_gains = pneumo.read_gains(cls.output)
         cls.r = pneumo.synthesize(data("nominal_model.json"), box=data("box_table1.json"), domain="tube",
-                                  trajectory=data("trajectory_gentle.json"))
+                                  trajectory=data("trajectory_gentle.json"), output=cls.output)
+        cls.gains = pneumo.read_gains(cls.output)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.dir.cleanup()
+
+    def test_returns_the_clis_json_and_writes_its_file(self):
+        self.assertEqual(self.cli_code, 0)
+        self.assertEqual(self.r, self.cli)  # no wall time in this document
+        self.assertEqual(self.gains, self.cli_gains)
 
     def test_gains_exist_for_part_of_table_i_and_meet_eq_18(self):
         r = self.r
         self.assertTrue(r["found"])
+        self.assertEqual(r["output"], self.output)
         self.assertFalse(r["full_box_feasible"])
         self.assertGreater(r["box_fraction"], 0.0)
         self.assertLess(r["box_fraction"], 1.0)
@@ -50,51 +78,61 @@ class SynthesizeAndValidate(unittest.TestCase):
         self.assertGreater(first, 0)
         self.assertGreater(twisting, 0)
         self.assertLessEqual(r["certificate"]["conditions"]["u_peak_V"], 10.0)
-        self.assertEqual(r["gains"]["controller"]["alpha_m"], r["controller"]["alpha_m"])
+        self.assertEqual(self.gains["controller"]["alpha_m"], r["controller"]["alpha_m"])
 
     def test_check_gains_confirms_the_synthesized_certificate(self):
-        c = pneumo.check_gains(self.r["gains"])
+        c = pneumo.check_gains(self.gains)
         self.assertTrue(c["holds"])
-        self.assertTrue(c["ok"])
-        self.assertEqual(c["stale"], [])
+        self.assertEqual(c["binds"], self.gains["certificate"]["binds"])  # not stale
         self.assertLessEqual(c["C"]["upper"], self.r["certificate"]["C"]["upper"] * (1 + 0.05))
 
-    def test_validate_gives_the_verdict_the_cli_writes(self):
+    def test_validate_returns_the_clis_json(self):
         with scratch() as d:
             path = os.path.join(d, "gains.json")
-            pneumo.write_gains(path, self.r["gains"])
-            cli_copy = os.path.join(d, "cli_gains.json")
-            shutil.copy(path, cli_copy)
-            block = pneumo.validate(path, runs=20, threads=2, no_write=True)
+            pneumo.write_gains(path, self.gains)
+            r = pneumo.validate(path, runs=20, threads=2, no_write=True)
             self.assertNotIn("validation", pneumo.read_gains(path))  # no_write
-            code, _ = run_cli("validate", cli_copy, "--runs", "20", "--threads", "2")
-            cli = pneumo.read_gains(cli_copy)["validation"]
-            self.assertEqual(code, 0 if block["verdict"]["pass"] else 1)
-            for key in ("verdict", "aggregates", "worst_runs", "runs", "seed", "sampling", "box", "plant"):
-                self.assertEqual(block[key], cli[key], key)
+            cli = cli_json(self, 0 if r["passed"] else 1, "validate", path, "--runs", "20", "--threads", "2",
+                           "--no-write")
+            self.assertEqual(r, cli)  # no wall time in this document
+            self.assertEqual(r["gains"], path)
+            self.assertFalse(r["wrote_validation_block"])
             # Written back into a file unless no_write, as the CLI.
             written = pneumo.validate(path, runs=20, threads=1)
-            self.assertEqual(pneumo.read_gains(path)["validation"]["verdict"], written["verdict"])
-            self.assertEqual(written["verdict"], block["verdict"])  # any thread count
+            self.assertTrue(written["wrote_validation_block"])
+            self.assertEqual(pneumo.read_gains(path)["validation"], written["validation"])
+            self.assertEqual(written["validation"]["verdict"], r["validation"]["verdict"])  # any thread count
         # 1 nominal + 2^7 corners + 20 random runs; the one-sided Clopper-Pearson bound at 95 %
         # with no failure is 1 - 0.05^(1/n), above the spec's 1 %: the verdict cannot pass.
-        n = block["runs"]
+        n = r["runs"]
         self.assertEqual(n, 1 + 128 + 20)
-        v = block["verdict"]
+        v = r["validation"]["verdict"]
         if v["failures"] == 0:
             self.assertAlmostEqual(v["failure_probability_upper"], 1 - 0.05 ** (1 / n), delta=1e-9)
         self.assertFalse(v["pass"])
+        self.assertFalse(r["passed"])
+
+    def test_validate_leaves_a_dict_as_it_is(self):
+        r = pneumo.validate(self.gains, runs=0, threads=2)
+        self.assertFalse(r["wrote_validation_block"])
+        self.assertEqual(r["runs"], 1 + 128)
 
     def test_validate_refuses_a_bad_sampling(self):
         with self.assertRaises(ValueError):
-            pneumo.validate(self.r["gains"], sampling="sobol")
+            pneumo.validate(self.gains, sampling="sobol")
 
 
 class SynthesizeOnThePapersDomain(unittest.TestCase):
-    def test_no_gains_exist_within_u_max_and_it_says_so(self):
-        r = pneumo.synthesize(data("nominal_model.json"), box=data("box_table1.json"))
+    def test_no_gains_exist_within_u_max_and_it_says_so_as_the_cli(self):
+        with scratch() as d:
+            output = os.path.join(d, "gains.json")
+            r = pneumo.synthesize(data("nominal_model.json"), box=data("box_table1.json"), output=output)
+            cli = cli_json(self, 1, "synthesize", data("nominal_model.json"), "--box", data("box_table1.json"),
+                           "-o", output)
+            self.assertFalse(os.path.exists(output))
+        self.assertEqual(r, cli)
         self.assertFalse(r["found"])
-        self.assertNotIn("gains", r)
+        self.assertNotIn("output", r)
         self.assertIn("No gains", r["message"])
 
 

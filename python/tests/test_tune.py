@@ -44,7 +44,9 @@ class Tune(unittest.TestCase):
     def test_the_proof_is_what_check_gains_recomputes(self):
         c = pneumo.check_gains(self.r["gains"])
         self.assertEqual(c["holds"], self.r["proof_holds"])
-        self.assertEqual(c["stale"], [])
+        # Not stale: both blocks bind the gains check_gains hashed.
+        self.assertEqual(self.r["gains"]["certificate"]["binds"], c["binds"])
+        self.assertEqual(self.r["gains"]["validation"]["binds"], c["binds"])
 
     def test_the_tuned_gains_track_the_trajectory_within_the_spec(self):
         run = pneumo.simulate(self.r["gains"], trajectory=data("trajectory_gentle.json"))
