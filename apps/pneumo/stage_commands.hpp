@@ -111,5 +111,8 @@ struct TuneArgs {
 };
 
 int RunTune(const TuneArgs& args);
+// The command as a user would type it again, every flag that changes the result: the gains
+// file's tuning block records it.
+std::string TuneCommandLine(const TuneArgs& args);
 
 }  // namespace pneumo::apps

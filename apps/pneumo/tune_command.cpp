@@ -68,6 +68,23 @@ nlohmann::json RoundsJson(const tune::TuneResult& r) {
 
 }  // namespace
 
+std::string TuneCommandLine(const TuneArgs& a) {
+  std::string c = "pneumo tune " + a.model_path + " --box " + a.box_path;
+  const auto flag = [&c](const char* name, const std::string& value) {
+    if (!value.empty()) c += std::string(" ") + name + " " + value;
+  };
+  flag("--trajectory", a.trajectory_path);
+  flag("--spec", a.spec_path);
+  flag("--mass-range", a.mass_range);
+  flag("--start", a.start_path);
+  flag("--rig", a.rig_path);
+  c += " --plant " + a.plant + " --domain " + a.domain + " --budget " + std::to_string(a.budget) +
+       " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed);
+  char numbers[80];
+  std::snprintf(numbers, sizeof numbers, " --sample-time %.9g --u-max %.9g", a.sample_time_s, a.u_max_V);
+  return c + numbers + " -o " + a.output_path;
+}
+
 int RunTune(const TuneArgs& a) {
   // Every input read and every output checked before any simulation.
   model::Model nominal = model::ReadModel(a.model_path);
@@ -262,22 +279,7 @@ Command AddTuneCommand(CLI::App* app) {
   cmd->add_flag("--json", a->json, "print one JSON object instead of text");
   cmd->add_option("-o,--output", a->output_path, "pneumo.gains/1 to write")->required();
   return {cmd, [a] {
-            // The command as a user would type it again, every flag that changes the result.
-            std::string& c = a->command_line;
-            c = "pneumo tune " + a->model_path + " --box " + a->box_path;
-            const auto flag = [&c](const char* name, const std::string& value) {
-              if (!value.empty()) c += std::string(" ") + name + " " + value;
-            };
-            flag("--trajectory", a->trajectory_path);
-            flag("--spec", a->spec_path);
-            flag("--mass-range", a->mass_range);
-            flag("--start", a->start_path);
-            flag("--rig", a->rig_path);
-            c += " --plant " + a->plant + " --domain " + a->domain + " --budget " + std::to_string(a->budget) +
-                 " --runs " + std::to_string(a->runs) + " --seed " + std::to_string(a->seed);
-            char numbers[80];
-            std::snprintf(numbers, sizeof numbers, " --sample-time %.9g --u-max %.9g", a->sample_time_s, a->u_max_V);
-            c += numbers + std::string(" -o ") + a->output_path;
+            a->command_line = TuneCommandLine(*a);
             return RunTune(*a);
           }};
 }

@@ -1,13 +1,13 @@
 // tune: `pneumo tune` itself (apps/pneumo/tune_command.cpp's RunTune, which builds the gains
 // file's tuning block and the `--json` output), on files: dict arguments are written to a
 // temporary directory first, and the JSON it prints is captured.
-#include <cstdio>
 #include <string>
 
 #include <pybind11/stl.h>
 
 #include "arguments.hpp"
 #include "bindings.hpp"
+#include "cli_run.hpp"
 #include "json_convert.hpp"
 #include "stage_commands.hpp"
 #include "pneumo/model/json_io.hpp"
@@ -16,24 +16,6 @@ namespace py = pybind11;
 
 namespace pneumo::python {
 namespace {
-
-// The command as the CLI records it in the tuning block (tune_command.cpp, AddTuneCommand).
-std::string CommandLine(const apps::TuneArgs& a) {
-  std::string c = "pneumo tune " + a.model_path + " --box " + a.box_path;
-  const auto flag = [&c](const char* name, const std::string& value) {
-    if (!value.empty()) c += std::string(" ") + name + " " + value;
-  };
-  flag("--trajectory", a.trajectory_path);
-  flag("--spec", a.spec_path);
-  flag("--mass-range", a.mass_range);
-  flag("--start", a.start_path);
-  flag("--rig", a.rig_path);
-  c += " --plant " + a.plant + " --domain " + a.domain + " --budget " + std::to_string(a.budget) +
-       " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed);
-  char numbers[80];
-  std::snprintf(numbers, sizeof numbers, " --sample-time %.9g --u-max %.9g", a.sample_time_s, a.u_max_V);
-  return c + numbers + " -o " + a.output_path;
-}
 
 py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::object& trajectory,
               const py::object& spec, const std::string& plant, const py::object& rig,
@@ -65,19 +47,11 @@ py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::
   a.threads = threads;
   a.sample_time_s = sample_time_s;
   a.u_max_V = u_max_V;
-  a.json = true;
-  a.command_line = CommandLine(a);
-  std::string printed;
-  int exit_code = 0;
-  {
-    py::gil_scoped_release release;
-    CaptureStdout capture;
-    exit_code = apps::RunTune(a);
-    printed = capture.text();
-  }
-  nlohmann::json j = model::ParseJson(printed, "pneumo tune --json");
+  a.command_line = apps::TuneCommandLine(a);
+  CliResult r = RunCli(&apps::RunTune, a, "pneumo tune");
+  nlohmann::json& j = r.json;
   if (output.is_none()) j.erase("output");
-  j["ok"] = exit_code == 0;
+  j["ok"] = r.exit_code == 0;
   j["gains"] = model::ToJson(model::ReadGains(a.output_path));
   return ToPython(j);
 }
