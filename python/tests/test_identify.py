@@ -11,7 +11,37 @@ from support import data, run_cli, scratch
 
 LOGS = [data("logs", "tracking_17kg.csv"), data("logs", "tracking_27kg.csv")]
 HELD_OUT = data("logs", "tracking_47kg_validation.csv")
+FLOWS = [data("flow_bench_P.csv"), data("flow_bench_N.csv")]
 TRUE_MASS_KG = {LOGS[0]: 17.0, LOGS[1]: 27.0, HELD_OUT: 47.0}  # regenerate.sh's --mass
+
+
+def assert_same_as_cli(test, py, cli):
+    """PY equals the CLI's document CLI but for the wall time and the covariance's last digits."""
+    py, cli = json.loads(json.dumps(py)), json.loads(json.dumps(cli))
+    for j in (py, cli):
+        del j["fit"]["solver"]["time_s"]  # the one wall time in the document
+    # The covariance's square roots and correlations, and the box's mass, viscous and dry friction
+    # widths made of them (identify/src/uncertainty.cpp), come out of ATLAS/Eigen with a summation
+    # order that follows the heap's alignment: the CLI itself, run again with a longer -o path,
+    # moves them by up to 1.1e-14 relative. They are compared to 1e-12; all else exactly.
+    covariance = [("parameters", "std"), ("logs", "mass_std_kg"), ("validation", "mass_std_kg"),
+                  ("strong_correlations", "rho")]
+    box_widths = ["mass_rel", "viscous_rel", "dry_friction_rel"]
+    def pop_covariance(j):
+        out = {("box", key): j["box"].pop(key) for key in box_widths}
+        for items, key in covariance:
+            group = j["fit"][items]  # parameters by name, the others a list
+            for i, item in (group.items() if isinstance(group, dict) else enumerate(group)):
+                out[(items, i, key)] = item.pop(key)
+        return out
+    py_cov, cli_cov = pop_covariance(py), pop_covariance(cli)
+    test.assertEqual(py, cli)
+    test.assertEqual(py_cov.keys(), cli_cov.keys())
+    for where, value in cli_cov.items():
+        if value is None:  # a parameter held fixed has no standard deviation
+            test.assertIsNone(py_cov[where], where)
+        else:
+            test.assertAlmostEqual(py_cov[where], value, delta=1e-12 * abs(value), msg=where)
 
 
 class Identify(unittest.TestCase):
@@ -20,7 +50,7 @@ class Identify(unittest.TestCase):
         cls.dir = scratch()
         cls.output = os.path.join(cls.dir.name, "model.json")
         cls.box_out = os.path.join(cls.dir.name, "box.json")
-        flows = [data("flow_bench_P.csv"), data("flow_bench_N.csv")]
+        flows = FLOWS
         # The CLI first, then Python with the same options into the same files.
         code, out = run_cli("identify", *LOGS, "--initial", data("nominal_model.json"), "--flow", *flows,
                             "--validate-on", HELD_OUT, "-o", cls.output, "--box-out", cls.box_out, "--json")
@@ -40,29 +70,30 @@ class Identify(unittest.TestCase):
         self.assertEqual(self.cli_code, 0)
 
     def test_returns_the_clis_json(self):
-        py, cli = json.loads(json.dumps(self.r)), json.loads(json.dumps(self.cli))
-        for j in (py, cli):
-            del j["fit"]["solver"]["time_s"]  # the one wall time in the document
-        # The covariance's square roots and correlations come out of ATLAS/Eigen with a summation
-        # order that follows the heap's alignment: the CLI itself, run with MALLOC_TOP_PAD_=12345,
-        # moves them by up to 1.2e-14 relative. They are compared to 1e-12; all else exactly.
-        covariance = {("fit", "parameters", "*", "std"), ("fit", "logs", "*", "mass_std_kg"),
-                      ("fit", "validation", "*", "mass_std_kg"), ("fit", "strong_correlations", "*", "rho")}
-        def pop_covariance(j):
-            out = {}
-            for section, items, _, key in covariance:
-                group = j[section][items]  # parameters by name, the others a list
-                for i, item in (group.items() if isinstance(group, dict) else enumerate(group)):
-                    out[(items, i, key)] = item.pop(key)
-            return out
-        py_cov, cli_cov = pop_covariance(py), pop_covariance(cli)
-        self.assertEqual(py, cli)
-        self.assertEqual(py_cov.keys(), cli_cov.keys())
-        for where, value in cli_cov.items():
-            if value is None:  # a parameter held fixed has no standard deviation
-                self.assertIsNone(py_cov[where], where)
-            else:
-                self.assertAlmostEqual(py_cov[where], value, delta=1e-12 * abs(value), msg=where)
+        assert_same_as_cli(self, self.r, self.cli)
+
+    def test_the_coverage_options_are_the_clis(self):
+        with scratch() as d:
+            output = os.path.join(d, "model.json")
+            code, out = run_cli("identify", LOGS[0], "--initial", data("nominal_model.json"), "--flow", *FLOWS,
+                                "--trajectory", data("trajectory_gentle.json"), "-o", output, "--json")
+            self.assertEqual(code, 0)
+            r = pneumo.identify([LOGS[0]], initial=data("nominal_model.json"), flows=FLOWS,
+                                trajectory=data("trajectory_gentle.json"), output=output)
+            assert_same_as_cli(self, r, json.loads(out))
+            self.assertIn(data("trajectory_gentle.json"), r["fit"]["coverage"]["operating"])
+            quiet = pneumo.identify([LOGS[0]], initial=data("nominal_model.json"), flows=FLOWS, no_coverage=True)
+            self.assertNotIn("coverage", quiet["fit"])
+
+    def test_a_model_the_cli_refuses_to_write_raises_as_the_cli_prints_nothing(self):
+        # One log, no bench: psi comes out negative near supply, where no data reach.
+        with scratch() as d:
+            output = os.path.join(d, "model.json")
+            code, out = run_cli("identify", LOGS[0], "--initial", data("nominal_model.json"), "-o", output, "--json")
+            self.assertEqual((code, out), (1, ""))
+            with self.assertRaisesRegex(RuntimeError, "pneumo identify: no result"):
+                pneumo.identify([LOGS[0]], initial=data("nominal_model.json"), output=output)
+            self.assertFalse(os.path.exists(output))
 
     def test_masses_of_the_fitted_logs_within_2_percent(self):
         fits = self.r["fit"]["logs"]
