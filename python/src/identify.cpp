@@ -53,7 +53,8 @@ py::dict Identify(const py::list& log_args, const py::object& initial_arg, const
   if (!trajectory.is_none())
     a.trajectory_path = FileArg(trajectory, "trajectory", FileKind::kTrajectory, dir, "trajectory.json");
   if (!operating_gains.is_none())
-    a.operating_gains_path = FileArg(operating_gains, "operating_gains", FileKind::kGains, dir, "operating_gains.json");
+    a.operating_gains_path =
+        FileArg(operating_gains, "operating_gains", FileKind::kGains, dir, "operating_gains.json");
   a.no_coverage = no_coverage;
   a.dead_volumes = dead_volumes;
   a.autodiff = autodiff;
@@ -88,11 +89,14 @@ py::dict SimulatePressures(const py::object& model_arg, const py::object& log_ar
 }  // namespace
 
 void RegisterIdentify(py::module_& m) {
+  const apps::IdentifyArgs d;  // the CLI's defaults
   m.def("identify", &Identify, py::arg("logs"), py::kw_only(), py::arg("initial"),
-        py::arg("flows") = py::list(), py::arg("validate_on") = py::list(), py::arg("dead_volumes") = "fixed",
-        py::arg("autodiff") = false, py::arg("flow_degree") = 0, py::arg("segment_length_s") = 0.15,
-        py::arg("threads") = 2, py::arg("trajectory") = py::none(), py::arg("operating_gains") = py::none(),
-        py::arg("no_coverage") = false, py::arg("output") = py::none(), py::arg("box_out") = py::none(),
+        py::arg("flows") = py::list(), py::arg("validate_on") = py::list(),
+        py::arg("dead_volumes") = d.dead_volumes, py::arg("autodiff") = d.autodiff,
+        py::arg("flow_degree") = d.flow_degree, py::arg("segment_length_s") = d.segment_length_s,
+        py::arg("threads") = d.threads, py::arg("trajectory") = py::none(),
+        py::arg("operating_gains") = py::none(), py::arg("no_coverage") = d.no_coverage,
+        py::arg("output") = py::none(), py::arg("box_out") = py::none(),
         py::arg("plot") = py::none(),
         R"(Fits the actuator model (eq. 1-4) to rig logs: `pneumo identify` itself.
 

@@ -74,11 +74,14 @@ py::dict CheckGains(const py::object& gains_arg, const py::object& box_arg, cons
 }  // namespace
 
 void RegisterSynthesize(py::module_& m) {
+  const apps::SynthesizeArgs s;  // the CLI's defaults
   m.def("synthesize", &Synthesize, py::arg("model"), py::kw_only(), py::arg("box") = py::none(),
-        py::arg("trajectory") = py::none(), py::arg("domain") = "tube", py::arg("solver") = "nlopt",
-        py::arg("objective") = "accuracy", py::arg("u_max_V") = 10.0, py::arg("sample_time_s") = 0.004,
-        py::arg("margin") = 0.10, py::arg("gap") = 0.05, py::arg("pressure_margin_Pa") = 0.3e5,
-        py::arg("threads") = 2, py::arg("output") = py::none(), py::arg("verbose") = false,
+        py::arg("trajectory") = py::none(), py::arg("domain") = s.domain,
+        py::arg("solver") = s.solver, py::arg("objective") = s.objective,
+        py::arg("u_max_V") = s.u_max_V, py::arg("sample_time_s") = s.sample_time_s,
+        py::arg("margin") = s.margin, py::arg("gap") = s.gap,
+        py::arg("pressure_margin_Pa") = s.pressure_margin_Pa, py::arg("threads") = s.threads,
+        py::arg("output") = py::none(), py::arg("verbose") = false,
         R"(Certified C, K_m, K_M over a domain and a box, then gains meeting eq. 18: `pneumo
 synthesize` itself, its flags as keywords with its defaults (box default Table I, trajectory
 default the paper's; output: the gains file, -o; verbose: the progress lines on stderr).
@@ -86,8 +89,9 @@ default the paper's; output: the gains file, -o; verbose: the progress lines on 
 Returns the dict `pneumo synthesize --json` prints (found, full_box_feasible, box_fraction,
 message; when found: output, controller, certificate, solver). Without output= the gains go to a
 temporary file, and "output" is left out.)");
+  const apps::CheckGainsArgs c;
   m.def("check_gains", &CheckGains, py::arg("gains"), py::kw_only(), py::arg("box") = py::none(),
-        py::arg("domain") = "tube", py::arg("threads") = 2,
+        py::arg("domain") = c.domain, py::arg("threads") = c.threads,
         R"(Recomputes the certified bounds of a gains file (path or dict): `pneumo check-gains`
 itself (box: --box, else the certificate's, else Table I; domain: the certificate's, else this
 one around the validated trajectory).

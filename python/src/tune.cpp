@@ -59,11 +59,15 @@ py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::
 }  // namespace
 
 void RegisterTune(py::module_& m) {
-  m.def("tune", &Tune, py::arg("model"), py::kw_only(), py::arg("box"), py::arg("trajectory") = py::none(),
-        py::arg("spec") = py::none(), py::arg("plant") = "model", py::arg("rig") = py::none(),
-        py::arg("mass_range") = "", py::arg("start") = py::none(), py::arg("budget") = 60000,
-        py::arg("runs") = 1000, py::arg("seed") = 1, py::arg("threads") = 0, py::arg("domain") = "tube",
-        py::arg("sample_time_s") = 0.004, py::arg("u_max_V") = 10.0, py::arg("output") = py::none(),
+  const apps::TuneArgs d;  // the CLI's defaults
+  m.def("tune", &Tune, py::arg("model"), py::kw_only(), py::arg("box"),
+        py::arg("trajectory") = py::none(), py::arg("spec") = py::none(),
+        py::arg("plant") = d.plant, py::arg("rig") = py::none(),
+        py::arg("mass_range") = d.mass_range, py::arg("start") = py::none(),
+        py::arg("budget") = d.budget, py::arg("runs") = d.runs, py::arg("seed") = d.seed,
+        py::arg("threads") = d.threads, py::arg("domain") = d.domain,
+        py::arg("sample_time_s") = d.sample_time_s, py::arg("u_max_V") = d.u_max_V,
+        py::arg("output") = py::none(),
         R"(Gains chosen by robust closed-loop simulation, then their proof and the full validation:
 `pneumo tune` itself, its flags as keywords with its defaults (mass_range "LO:HI" in kg; threads
 0: all cores). Files or dicts for model, box, trajectory, spec, rig and start. Progress goes to

@@ -50,10 +50,12 @@ py::dict Validate(const py::object& gains_arg, const std::string& plant, const p
 }  // namespace
 
 void RegisterValidate(py::module_& m) {
-  m.def("validate", &Validate, py::arg("gains"), py::kw_only(), py::arg("plant") = "model",
-        py::arg("box") = py::none(), py::arg("spec") = py::none(), py::arg("runs") = 1000, py::arg("seed") = 1,
-        py::arg("threads") = 0, py::arg("sampling") = "lhs", py::arg("falsify") = 0,
-        py::arg("trajectory") = py::none(), py::arg("rig") = py::none(), py::arg("no_write") = false,
+  const apps::ValidateArgs d;  // the CLI's defaults
+  m.def("validate", &Validate, py::arg("gains"), py::kw_only(), py::arg("plant") = d.plant,
+        py::arg("box") = py::none(), py::arg("spec") = py::none(), py::arg("runs") = d.runs,
+        py::arg("seed") = d.seed, py::arg("threads") = d.threads, py::arg("sampling") = d.sampling,
+        py::arg("falsify") = d.falsify, py::arg("trajectory") = py::none(),
+        py::arg("rig") = py::none(), py::arg("no_write") = d.no_write,
         py::arg("report") = py::none(), py::arg("junit") = py::none(),
         R"(Monte Carlo of a gains file over the uncertainty box with a verdict from a spec:
 `pneumo validate` itself, its flags as keywords with its defaults (threads 0: all cores; box
