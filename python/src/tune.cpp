@@ -1,13 +1,13 @@
 // tune: `pneumo tune` itself (apps/pneumo/tune_command.cpp's RunTune, which builds the gains
 // file's tuning block and the `--json` output), on files: dict arguments are written to a
 // temporary directory first, and the JSON it prints is captured.
-#include <cstdio>
 #include <string>
 
 #include <pybind11/stl.h>
 
 #include "arguments.hpp"
 #include "bindings.hpp"
+#include "cli_run.hpp"
 #include "json_convert.hpp"
 #include "stage_commands.hpp"
 #include "pneumo/model/json_io.hpp"
@@ -16,24 +16,6 @@ namespace py = pybind11;
 
 namespace pneumo::python {
 namespace {
-
-// The command as the CLI records it in the tuning block (tune_command.cpp, AddTuneCommand).
-std::string CommandLine(const apps::TuneArgs& a) {
-  std::string c = "pneumo tune " + a.model_path + " --box " + a.box_path;
-  const auto flag = [&c](const char* name, const std::string& value) {
-    if (!value.empty()) c += std::string(" ") + name + " " + value;
-  };
-  flag("--trajectory", a.trajectory_path);
-  flag("--spec", a.spec_path);
-  flag("--mass-range", a.mass_range);
-  flag("--start", a.start_path);
-  flag("--rig", a.rig_path);
-  c += " --plant " + a.plant + " --domain " + a.domain + " --budget " + std::to_string(a.budget) +
-       " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed);
-  char numbers[80];
-  std::snprintf(numbers, sizeof numbers, " --sample-time %.9g --u-max %.9g", a.sample_time_s, a.u_max_V);
-  return c + numbers + " -o " + a.output_path;
-}
 
 py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::object& trajectory,
               const py::object& spec, const std::string& plant, const py::object& rig,
@@ -49,12 +31,12 @@ py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::
   CheckRange("u_max_V", u_max_V, 0.1, 100.0);
   const TempDir dir;
   apps::TuneArgs a;
-  a.model_path = JsonFileArg(model_arg, "model", JsonKind::kModel, dir, "model.json");
-  a.box_path = JsonFileArg(box_arg, "box", JsonKind::kBox, dir, "box.json");
-  if (!trajectory.is_none()) a.trajectory_path = JsonFileArg(trajectory, "trajectory", JsonKind::kTrajectory, dir, "trajectory.json");
-  if (!spec.is_none()) a.spec_path = JsonFileArg(spec, "spec", JsonKind::kSpec, dir, "spec.json");
-  if (!rig.is_none()) a.rig_path = JsonFileArg(rig, "rig", JsonKind::kRig, dir, "rig.json");
-  if (!start.is_none()) a.start_path = JsonFileArg(start, "start", JsonKind::kGains, dir, "start.json");
+  a.model_path = FileArg(model_arg, "model", FileKind::kModel, dir, "model.json");
+  a.box_path = FileArg(box_arg, "box", FileKind::kBox, dir, "box.json");
+  if (!trajectory.is_none()) a.trajectory_path = FileArg(trajectory, "trajectory", FileKind::kTrajectory, dir, "trajectory.json");
+  if (!spec.is_none()) a.spec_path = FileArg(spec, "spec", FileKind::kSpec, dir, "spec.json");
+  if (!rig.is_none()) a.rig_path = FileArg(rig, "rig", FileKind::kRig, dir, "rig.json");
+  if (!start.is_none()) a.start_path = FileArg(start, "start", FileKind::kGains, dir, "start.json");
   a.output_path = output.is_none() ? dir.File("gains.json") : PathOf(output);
   a.plant = plant;
   a.domain = domain;
@@ -65,19 +47,11 @@ py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::
   a.threads = threads;
   a.sample_time_s = sample_time_s;
   a.u_max_V = u_max_V;
-  a.json = true;
-  a.command_line = CommandLine(a);
-  std::string printed;
-  int exit_code = 0;
-  {
-    py::gil_scoped_release release;
-    CaptureStdout capture;
-    exit_code = apps::RunTune(a);
-    printed = capture.text();
-  }
-  nlohmann::json j = model::ParseJson(printed, "pneumo tune --json");
+  a.command_line = apps::TuneCommandLine(a);
+  CliResult r = RunCli(&apps::RunTune, a, "pneumo tune");
+  nlohmann::json& j = r.json;
   if (output.is_none()) j.erase("output");
-  j["ok"] = exit_code == 0;
+  j["ok"] = r.exit_code == 0;
   j["gains"] = model::ToJson(model::ReadGains(a.output_path));
   return ToPython(j);
 }
@@ -85,11 +59,15 @@ py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::
 }  // namespace
 
 void RegisterTune(py::module_& m) {
-  m.def("tune", &Tune, py::arg("model"), py::kw_only(), py::arg("box"), py::arg("trajectory") = py::none(),
-        py::arg("spec") = py::none(), py::arg("plant") = "model", py::arg("rig") = py::none(),
-        py::arg("mass_range") = "", py::arg("start") = py::none(), py::arg("budget") = 60000,
-        py::arg("runs") = 1000, py::arg("seed") = 1, py::arg("threads") = 0, py::arg("domain") = "tube",
-        py::arg("sample_time_s") = 0.004, py::arg("u_max_V") = 10.0, py::arg("output") = py::none(),
+  const apps::TuneArgs d;  // the CLI's defaults
+  m.def("tune", &Tune, py::arg("model"), py::kw_only(), py::arg("box"),
+        py::arg("trajectory") = py::none(), py::arg("spec") = py::none(),
+        py::arg("plant") = d.plant, py::arg("rig") = py::none(),
+        py::arg("mass_range") = d.mass_range, py::arg("start") = py::none(),
+        py::arg("budget") = d.budget, py::arg("runs") = d.runs, py::arg("seed") = d.seed,
+        py::arg("threads") = d.threads, py::arg("domain") = d.domain,
+        py::arg("sample_time_s") = d.sample_time_s, py::arg("u_max_V") = d.u_max_V,
+        py::arg("output") = py::none(),
         R"(Gains chosen by robust closed-loop simulation, then their proof and the full validation:
 `pneumo tune` itself, its flags as keywords with its defaults (mass_range "LO:HI" in kg; threads
 0: all cores). Files or dicts for model, box, trajectory, spec, rig and start. Progress goes to
