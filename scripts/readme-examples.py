@@ -14,9 +14,10 @@ Markup. An example block is a fenced block (```) right after an HTML comment tha
 
 Inside the block, a line `$ COMMAND` starts a command (a trailing `\\` continues it on the next
 line); the lines up to the next `$` line are what it prints (stdout and stderr together, as a
-terminal shows them). A `# ... exit N ...` comment on the command's last line is the exit code it
-must return (default 0). A line that starts with `...` stands for any number of output lines
-(none included), and `...` inside a line for any text: the elisions are the author's and stay.
+terminal shows them: stdout line-buffered through stdbuf). A `# ... exit N ...` comment on the
+command's last line is the exit code it must return (default 0). A line that starts with `...`
+stands for any number of output lines (none included), and `...` inside a line for any text:
+the elisions are the author's and stay.
 
 Every block runs in a fresh temporary directory with the repository's data/ reachable as `data/`
 (a symlink) and pneumo, pneumo-rig and pneumo-run of --build DIR first on PATH; its commands run
@@ -65,6 +66,9 @@ DEFAULT_RTOL = 1e-3
 DEFAULT_ATOL = 1e-12
 DEFAULT_TIMES = [r", [-+0-9.eE]+ s$", r"[-+0-9.eE]+ us\b"]
 COMMAND_TIMEOUT_S = 900
+# stdout line-buffered, as on a terminal, so that it interleaves with stderr as a reader sees it
+# (a pty would also turn on validate's progress line); stdbuf's LD_PRELOAD reaches every child.
+LINE_BUFFERED = ["stdbuf", "-oL", "-eL"] if shutil.which("stdbuf") else []
 
 NUMBER = r"(?<![\w.])[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?(?![\w]|\.\d)"
 NUMBER_RE = re.compile(NUMBER)
@@ -324,7 +328,8 @@ def find_programs(build):
 
 def run_shell(command, cwd, env):
     try:
-        r = subprocess.run(["bash", "-c", command], cwd=cwd, env=env, stdin=subprocess.DEVNULL,
+        r = subprocess.run(LINE_BUFFERED + ["bash", "-c", command], cwd=cwd, env=env,
+                           stdin=subprocess.DEVNULL,
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                            timeout=COMMAND_TIMEOUT_S)
     except subprocess.TimeoutExpired:

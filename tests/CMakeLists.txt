@@ -64,6 +64,26 @@ if(PNEUMO_SLOW_TESTS AND TARGET pneumo::tune)
   endif()
 endif()
 
+# README.md's example blocks, run and compared by scripts/readme-examples.py (stdlib Python 3).
+# ReadmeExamples.CheckerCanFail feeds it fragments whose outputs are known (any build);
+# ReadmeExamples.Check runs every block of README.md (~3 min: tune and the pipeline), in the
+# Release phase only: the sanitizer phases build with PNEUMO_SLOW_TESTS=OFF.
+find_program(PNEUMO_TESTS_PYTHON3 NAMES python3)
+if(PNEUMO_TESTS_PYTHON3 AND TARGET pneumo AND TARGET pneumo-rig AND TARGET pneumo-run)
+  add_test(NAME ReadmeExamples.CheckerCanFail
+           COMMAND ${PNEUMO_TESTS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples/checker_test.py
+                   ${PROJECT_BINARY_DIR})
+  set_tests_properties(ReadmeExamples.CheckerCanFail PROPERTIES
+    ENVIRONMENT "TMPDIR=${PNEUMO_TEST_TMPDIR};PYTHONDONTWRITEBYTECODE=1")
+  if(PNEUMO_SLOW_TESTS AND NOT PNEUMO_SANITIZE AND NOT PNEUMO_TSAN AND TARGET pneumo::tune)
+    add_test(NAME ReadmeExamples.Check
+             COMMAND ${PNEUMO_TESTS_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/readme-examples.py
+                     --check --build ${PROJECT_BINARY_DIR})
+    set_tests_properties(ReadmeExamples.Check PROPERTIES LABELS "slow;readme" TIMEOUT 1800
+      ENVIRONMENT "TMPDIR=${PNEUMO_TEST_TMPDIR}")
+  endif()
+endif()
+
 # The end-to-end tests run the CLIs: build them first.
 if(TARGET pneumo_apps_tests)
   add_dependencies(pneumo_apps_tests pneumo)
