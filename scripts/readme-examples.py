@@ -276,7 +276,11 @@ def align(expected, actual, block, refresh=False):
     ok = [[patterns[i] is not None and patterns[i].matches(actual[j]) for j in range(m)]
           for i in range(n)]
     INF = float("inf")
-    # cost[i][j]: fewest edits to align expected[i:] with actual[j:]
+    # Keeping README lines comes first: a README line left unmatched (replaced or gone) costs
+    # more than any number of printed lines put in, so an elision cannot swallow a line that
+    # matches; elisions absorb printed lines for nothing.
+    unmatched = n + m + 1
+    # cost[i][j]: the cheapest alignment of expected[i:] with actual[j:]
     cost = [[INF] * (m + 1) for _ in range(n + 1)]
     cost[n][m] = 0
     for j in range(m - 1, -1, -1):
@@ -288,9 +292,10 @@ def align(expected, actual, block, refresh=False):
                 if j < m:
                     best = min(best, cost[i][j + 1])
             else:
-                best = cost[i + 1][j] + 1  # a README line gone
+                best = cost[i + 1][j] + unmatched  # a README line gone
                 if j < m:
-                    best = min(best, cost[i + 1][j + 1] + (0 if ok[i][j] else 1), cost[i][j + 1] + 1)
+                    best = min(best, cost[i + 1][j + 1] + (0 if ok[i][j] else unmatched),
+                               cost[i][j + 1] + 1)
             cost[i][j] = best
     new, i, j = [], 0, 0
     while i < n or j < m:
@@ -300,7 +305,7 @@ def align(expected, actual, block, refresh=False):
                 i += 1
             else:
                 j += 1  # absorbed by the elision
-        elif i < n and j < m and cost[i][j] == cost[i + 1][j + 1] + (0 if ok[i][j] else 1):
+        elif i < n and j < m and cost[i][j] == cost[i + 1][j + 1] + (0 if ok[i][j] else unmatched):
             new.append(expected[i] if ok[i][j] and not refresh else actual[j])
             i, j = i + 1, j + 1
         elif j < m and cost[i][j] == cost[i][j + 1] + 1:

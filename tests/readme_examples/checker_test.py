@@ -128,6 +128,12 @@ class Checker(unittest.TestCase):
         code, out, refreshed = self.run_checker(after, "--update", "--refresh")
         self.assertEqual(refreshed, fragment("a 1.0000\nb, 12.5 s\n...\nd 7", command=command))
 
+    def test_update_puts_new_lines_in_rather_than_let_an_elision_swallow_matching_ones(self):
+        command = "printf '\\nh1\\na\\n\\nh2\\nn1\\nn2\\nz\\n'"
+        code, out, after = self.run_checker(fragment("h1\n...\n\nh2\nz", command=command), "--update")
+        self.assertEqual(code, 0, out)
+        self.assertEqual(after, fragment("\nh1\n...\n\nh2\nn1\nn2\nz", command=command))
+
     def test_update_leaves_the_readme_as_it_was_when_a_setup_fails(self):
         text = fragment("x", command="echo y", options="setup: false\n")
         code, out, after = self.run_checker(text, "--update")
