@@ -1,10 +1,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
+#include <functional>
 #include <mutex>
 #include <queue>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "search.hpp"
 
@@ -35,28 +38,73 @@ bool Converged(double upper, double lower, double tolerance) {
   return upper - lower <= tolerance * std::abs(upper) + 1e-12 * (1.0 + std::abs(upper));
 }
 
-// Shared by the threads: the best value found and where.
-class Incumbent {
- public:
-  explicit Incumbent(const MaximizeResult& start) : value_(start.lower), point_(start.argmax) {}
-  double value() const { return value_.load(std::memory_order_relaxed); }
+// The best value found and where: offered in a fixed order, so ties and equal values resolve
+// the same way on any thread count.
+struct Incumbent {
+  double value;
+  Vars<double> point;
   void Offer(double v, const Vars<double>& x) {
-    if (!(v > value())) return;
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (v > value_.load()) {
-      value_.store(v);
-      point_ = x;
-    }
+    if (v > value) value = v, point = x;
   }
-  Vars<double> point() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return point_;
+};
+
+// Runs f(0 .. n-1) on `threads` threads (this one and threads - 1 kept waiting between rounds),
+// returning when every call has returned.
+class RoundPool {
+ public:
+  explicit RoundPool(int threads) {
+    for (int i = 1; i < threads; ++i) helpers_.emplace_back([this] { Help(); });
+  }
+  ~RoundPool() {
+    {
+      const std::lock_guard lock(mutex_);
+      stop_ = true;
+      ++round_;
+    }
+    wake_.notify_all();
+    for (auto& t : helpers_) t.join();
+  }
+  RoundPool(const RoundPool&) = delete;
+  RoundPool& operator=(const RoundPool&) = delete;
+
+  void Run(std::size_t n, const std::function<void(std::size_t)>& f) {
+    {
+      const std::lock_guard lock(mutex_);
+      f_ = &f, n_ = n, next_ = 0, busy_ = helpers_.size();
+      ++round_;
+    }
+    wake_.notify_all();
+    Drain();
+    std::unique_lock lock(mutex_);
+    done_.wait(lock, [this] { return busy_ == 0; });
   }
 
  private:
-  std::atomic<double> value_;
+  void Drain() {
+    for (std::size_t i = next_++; i < n_; i = next_++) (*f_)(i);
+  }
+  void Help() {
+    std::size_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock lock(mutex_);
+        wake_.wait(lock, [&] { return round_ != seen; });
+        seen = round_;
+        if (stop_) return;
+      }
+      Drain();
+      const std::lock_guard lock(mutex_);
+      if (--busy_ == 0) done_.notify_one();
+    }
+  }
+
+  std::vector<std::thread> helpers_;
   std::mutex mutex_;
-  Vars<double> point_;
+  std::condition_variable wake_, done_;
+  std::size_t round_{0}, busy_{0}, n_{0};
+  std::atomic<std::size_t> next_{0};
+  const std::function<void(std::size_t)>* f_{nullptr};
+  bool stop_{false};
 };
 
 // The branching rule: bisect the dimension along which the function varies most at the box's
@@ -107,76 +155,67 @@ class Splitter {
 
 }  // namespace
 
+// Synchronous best-first branch and bound: each round splits the kRound boxes of largest upper
+// bound (a fixed number, not one per thread) and evaluates their children in parallel, then
+// takes the children's values and bounds in their order. The result (bounds, argmax, boxes
+// counted against max_boxes) is therefore the same on any number of threads.
 MaximizeResult Maximize(const MaximizeProblem& problem, const std::vector<PointBox>& boxes,
                         const MaximizeOptions& options, const MaximizeResult& start) {
+  constexpr std::size_t kRound = 32;
   MaximizeResult result;
   if (boxes.empty()) return result;
   const Splitter splitter(boxes, problem.value);
-  Incumbent incumbent(start);
-  std::atomic<std::size_t> evaluations{0};
-  auto evaluate = [&](const PointBox& box) {
-    evaluations.fetch_add(1, std::memory_order_relaxed);
+  Incumbent incumbent{start.lower, start.argmax};
+  std::size_t evaluations = 0;
+  struct Child {
+    Node node;
+    Vars<double> mid;
+    double value;
+  };
+  const auto evaluate = [&](const PointBox& box) {
     const Vars<double> mid = Midpoint(box);
-    incumbent.Offer(problem.value(mid), mid);
-    return Node{problem.upper(ToIntervals(box)), box};
+    return Child{{problem.upper(ToIntervals(box)), box}, mid, problem.value(mid)};
   };
-
-  // Enough starting boxes that both threads have work: split the worst ones.
-  std::priority_queue<Node> initial;
-  for (const auto& b : boxes) initial.push(evaluate(b));
-  const int threads = std::max(1, options.threads);
-  while (initial.size() < static_cast<std::size_t>(8 * threads)) {
-    Node top = initial.top();
-    initial.pop();
-    auto [l, r] = splitter.Split(top.box);
-    initial.push(evaluate(l));
-    initial.push(evaluate(r));
+  RoundPool pool(std::max(1, options.threads));
+  std::priority_queue<Node> queue;
+  {
+    std::vector<Child> first(boxes.size());
+    pool.Run(boxes.size(), [&](std::size_t i) { first[i] = evaluate(boxes[i]); });
+    for (const Child& c : first) incumbent.Offer(c.value, c.mid), queue.push(c.node);
+    evaluations += boxes.size();
   }
-  std::vector<std::vector<Node>> shares(threads);
-  for (int i = 0; !initial.empty(); ++i, initial.pop()) shares[i % threads].push_back(initial.top());
-
-  std::vector<double> remaining_upper(threads, -std::numeric_limits<double>::infinity());
-  std::vector<char> thread_converged(threads, 0);
-  auto work = [&](int id) {
-    std::priority_queue<Node> queue(shares[id].begin(), shares[id].end());
-    bool done = false;
-    while (!queue.empty()) {
-      const double best = incumbent.value();
-      if (queue.top().upper <= best) {  // cannot beat the best value: nothing left to prove here
-        queue.pop();
-        continue;
-      }
-      if (Converged(queue.top().upper, best, options.tolerance)) {
-        done = true;
-        break;
-      }
-      if (evaluations.load(std::memory_order_relaxed) >= options.max_boxes) break;
-      const Node node = queue.top();
-      queue.pop();
-      auto [l, r] = splitter.Split(node.box);
-      for (const PointBox* child : {&l, &r}) {
-        Node n = evaluate(*child);
-        if (n.upper > incumbent.value()) queue.push(std::move(n));
-      }
+  std::vector<Node> parents;
+  std::vector<Child> children;
+  bool converged = false;
+  for (;;) {
+    while (!queue.empty() && queue.top().upper <= incumbent.value) queue.pop();  // nothing to prove
+    if (queue.empty() || Converged(queue.top().upper, incumbent.value, options.tolerance)) {
+      converged = true;
+      break;
     }
-    if (queue.empty()) done = true;
-    remaining_upper[id] = queue.empty() ? -std::numeric_limits<double>::infinity()
-                                        : queue.top().upper;
-    thread_converged[id] = done;
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(work, i);
-  work(0);
-  for (auto& t : pool) t.join();
+    if (evaluations >= options.max_boxes) break;
+    parents.clear();
+    while (!queue.empty() && parents.size() < kRound) {
+      if (queue.top().upper > incumbent.value) parents.push_back(queue.top());
+      queue.pop();
+    }
+    children.resize(2 * parents.size());
+    pool.Run(parents.size(), [&](std::size_t i) {
+      auto [l, r] = splitter.Split(parents[i].box);
+      children[2 * i] = evaluate(l);
+      children[2 * i + 1] = evaluate(r);
+    });
+    evaluations += children.size();
+    for (const Child& c : children) incumbent.Offer(c.value, c.mid);
+    for (Child& c : children)
+      if (c.node.upper > incumbent.value) queue.push(std::move(c.node));
+  }
 
-  result.lower = incumbent.value();
-  result.argmax = incumbent.point();
-  result.upper = std::max(result.lower,
-                          *std::max_element(remaining_upper.begin(), remaining_upper.end()));
-  result.boxes = evaluations.load();
-  result.converged = std::all_of(thread_converged.begin(), thread_converged.end(),
-                                 [](char c) { return c != 0; }) &&
-                     Converged(result.upper, result.lower, options.tolerance);
+  result.lower = incumbent.value;
+  result.argmax = incumbent.point;
+  result.upper = queue.empty() ? result.lower : std::max(result.lower, queue.top().upper);
+  result.boxes = evaluations;
+  result.converged = converged && Converged(result.upper, result.lower, options.tolerance);
   return result;
 }
 

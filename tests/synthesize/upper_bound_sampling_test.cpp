@@ -41,6 +41,29 @@ double Symmetric(std::mt19937_64* rng, double half) {
   return std::uniform_real_distribution<double>(-half, half)(*rng);
 }
 
+// The branch and bound splits a fixed number of boxes per round and takes their results in
+// order: bounds, witnesses and box counts are the same on any number of threads (two threads
+// sharing one incumbent and one budget once made the last digits, and every hash, vary).
+TEST(CertifiedBounds, AreTheSameOnOneTwoAndThreeThreads) {
+  const model::Model m = test::PaperModel();
+  model::UncertaintyBox box;
+  box.mass_rel = 0.3;
+  const Domain domain = PaperDomain(m, model::PaperTrajectory(m.geometry.stroke_m));
+  const auto run = [&](int threads) {
+    BoundsOptions o;
+    o.threads = threads;
+    o.max_boxes = 20'000;  // some bounds end on the budget: the count must not depend on threads
+    const CertifiedBounds b = ComputeBounds(m, box, 1.0, domain, 4.0, o);
+    nlohmann::json j;
+    for (const Bound* x : {&b.C, &b.K_m, &b.K_M})
+      j.push_back({x->upper, x->lower, x->converged, x->boxes, ToJson(x->witness, m)});
+    return j.dump();
+  };
+  const std::string one = run(1);
+  EXPECT_EQ(run(2), one);
+  EXPECT_EQ(run(3), one);
+}
+
 TEST(CertifiedBounds, NeverBelowDenseRandomSampling) {
   model::UncertaintyBox half_box;
   half_box.mass_rel = 0.3;
