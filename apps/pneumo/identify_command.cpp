@@ -215,7 +215,7 @@ Command AddIdentifyCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--valve-prior", args->valve_prior_rel,
                   "with one valve benched: the other chamber's flows tied to its bench within this "
-                  "relative difference (valves of one type); 0: from the logs alone")
+                  "relative difference (valves of one type), e.g. 0.05; 0: from the logs alone")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_flag("--free-dead-volumes", args->free_dead_volumes, "the same as --dead-volumes free")

@@ -273,7 +273,7 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
     char note[200];
     std::snprintf(note, sizeof note,
                   "chamber %c's flows tied to valve %c's bench within %.3g %% (one valve of the type "
-                  "benched; --valve-prior 0: from the logs alone)",
+                  "benched, --valve-prior)",
                   benched[0] ? 'N' : 'P', benched[0] ? 'P' : 'N', 100.0 * options.valve_prior_rel);
     result.valve_prior_note = note;
   }

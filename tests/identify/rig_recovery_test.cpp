@@ -247,7 +247,7 @@ double NullFlowError(const model::ChamberFlow& fit, const rig::RigParams& params
 
 // Two servodistributors of one type differ a little (the default rig's N valve has 4 % less
 // conductance and b = 0.32 against 0.30): with only valve P benched, tying chamber N's flows to
-// P's bench (valve_prior_rel) brings N's static flow (RMS over the visited pressures and seven
+// P's bench within 5 % (valve_prior_rel) brings N's static flow (RMS over the visited pressures and seven
 // inputs) and its near-null flow closer to the rig's truth than the logs alone give.
 TEST(IdentifyVirtualRig, TheBenchedValveHelpsTheUnbenchedChamber) {
   const rig::RigParams params = rig::DefaultRigParams();
@@ -256,10 +256,10 @@ TEST(IdentifyVirtualRig, TheBenchedValveHelpsTheUnbenchedChamber) {
   std::vector<NamedFlow> bench_P = test::RigFlowBench(params);
   bench_P.resize(1);
   ASSERT_EQ(bench_P[0].chamber, FlowChamber::kP);
-  IdentifyOptions alone;
-  alone.valve_prior_rel = 0.0;
-  const IdentifyOptions tied;  // the default
-  ASSERT_GT(tied.valve_prior_rel, 0.0);
+  const IdentifyOptions alone;  // the default: no tie
+  ASSERT_EQ(alone.valve_prior_rel, 0.0);
+  IdentifyOptions tied;
+  tied.valve_prior_rel = 0.05;  // --valve-prior 0.05
   const IdentifyResult a = Identify(logs, test::PerturbedInitial(params), bench_P, alone);
   const IdentifyResult t = Identify(logs, test::PerturbedInitial(params), bench_P, tied);
   ASSERT_TRUE(a.ok()) << a.message;

@@ -93,10 +93,11 @@ struct IdentifyOptions {
   // (1 % when it has too few points per input for that).
   double flow_bench_rel_sigma{0.0};
   // One valve benched: the other valve is of the same type and differs a little, so the
-  // unbenched chamber's flow functions are tied to the benched one's (in each valve's own input)
-  // with this relative difference (of each part's peak, at each pressure of the bench), in the
-  // output-error fit; 0: no tie.
-  double valve_prior_rel{0.05};
+  // unbenched chamber's flow functions can be tied to the benched one's (in each valve's own
+  // input) with this relative difference (of each part's peak, at each pressure of the bench),
+  // in the output-error fit. 0 (the default): no tie. Not the default yet: on the README's
+  // one-bench example a 5 % tie widens the logs-derived box (the logs disagree with it there).
+  double valve_prior_rel{0.0};
   // Segment residuals differentiated by Ceres' autodiff (jets through eq. 1-4 and the RK4 steps)
   // instead of the analytic forward sensitivities: the same Jacobian, about ten times slower.
   bool autodiff_segments{false};
