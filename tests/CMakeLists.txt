@@ -6,7 +6,7 @@ include(GoogleTest)
 # stages and discovers only these tests: `ctest -L threads`.
 set(PNEUMO_THREAD_TESTS_validate "Validation.SameSeedGivesIdenticalResultsOnOneAndTwoThreads:Distribution.*")
 set(PNEUMO_THREAD_TESTS_tune "TuneEvaluate.*")
-set(PNEUMO_THREAD_TESTS_synthesize "BbarBounds.*")
+set(PNEUMO_THREAD_TESTS_synthesize "BbarBounds.*:CertifiedBounds.AreTheSameOnOneTwoAndThreeThreads")
 set(PNEUMO_THREAD_TESTS_runtime "Controller.*:LinkSafety.*:CommandLag.*:SessionStart.*")
 
 # Each build tree's tests write under their own temporary directory, so two test runs from two
