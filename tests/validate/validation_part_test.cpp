@@ -280,37 +280,6 @@ class ThreadRank final : public Distribution {
   int rank_;
 };
 
-TEST(Distribution, ThreeRanksGiveEveryRankTheValidationOfOneProcess) {
-  const Scenario s = ShortScenario();
-  const Spec spec = DefaultSpec();
-  ValidationOptions o;
-  o.sampling = Sampling();
-  o.threads = 3;
-  o.keep_traces_below = 8;
-  const ValidationResult one = Validate(s, spec, o);
-  ThreadRanks group(3);
-  std::vector<std::optional<ValidationResult>> by_rank(3);
-  std::vector<std::thread> ranks;
-  for (int r = 0; r < 3; ++r)
-    ranks.emplace_back([&, r] {
-      const ThreadRank rank(&group, r);
-      ValidationOptions mine = o;
-      mine.threads = 1;
-      mine.distribution = &rank;
-      by_rank[static_cast<std::size_t>(r)] = Validate(s, spec, mine);
-    });
-  for (std::thread& t : ranks) t.join();
-  for (std::size_t r = 0; r < 3; ++r) {
-    ASSERT_TRUE(by_rank[r]);
-    EXPECT_EQ(ValidationBlock(*by_rank[r], spec, "b").dump(), ValidationBlock(one, spec, "b").dump()) << r;
-    ASSERT_EQ(by_rank[r]->monte_carlo.traces.size(), 8u);
-    for (std::size_t i = 0; i < 8; ++i) {
-      EXPECT_EQ(by_rank[r]->monte_carlo.traces[i].error_m, one.monte_carlo.traces[i].error_m) << r << " " << i;
-      EXPECT_EQ(by_rank[r]->monte_carlo.traces[i].u_V, one.monte_carlo.traces[i].u_V) << r << " " << i;
-    }
-  }
-}
-
 // Runs body(rank) on `size` in-process ranks at once and joins them.
 template <typename Body>
 void OnRanks(int size, const Body& body) {
@@ -322,6 +291,32 @@ void OnRanks(int size, const Body& body) {
       body(rank);
     });
   for (std::thread& t : ranks) t.join();
+}
+
+TEST(Distribution, ThreeRanksGiveEveryRankTheValidationOfOneProcess) {
+  const Scenario s = ShortScenario();
+  const Spec spec = DefaultSpec();
+  ValidationOptions o;
+  o.sampling = Sampling();
+  o.threads = 3;
+  o.keep_traces_below = 8;
+  const ValidationResult one = Validate(s, spec, o);
+  std::vector<std::optional<ValidationResult>> by_rank(3);
+  OnRanks(3, [&](const Distribution& rank) {
+    ValidationOptions mine = o;
+    mine.threads = 1;
+    mine.distribution = &rank;
+    by_rank[static_cast<std::size_t>(rank.rank())] = Validate(s, spec, mine);
+  });
+  for (std::size_t r = 0; r < 3; ++r) {
+    ASSERT_TRUE(by_rank[r]);
+    EXPECT_EQ(ValidationBlock(*by_rank[r], spec, "b").dump(), ValidationBlock(one, spec, "b").dump()) << r;
+    ASSERT_EQ(by_rank[r]->monte_carlo.traces.size(), 8u);
+    for (std::size_t i = 0; i < 8; ++i) {
+      EXPECT_EQ(by_rank[r]->monte_carlo.traces[i].error_m, one.monte_carlo.traces[i].error_m) << r << " " << i;
+      EXPECT_EQ(by_rank[r]->monte_carlo.traces[i].u_V, one.monte_carlo.traces[i].u_V) << r << " " << i;
+    }
+  }
 }
 
 TEST(Distribution, TasksRunOnTheirRankAndEveryRankGetsEveryResult) {

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "pneumo/model/errors.hpp"
+#include "parallel_tasks.hpp"
 #include "run_codec.hpp"
 
 namespace pneumo::validate {
@@ -71,16 +72,6 @@ std::exception_ptr RunLocal(const Scenario& scenario, std::size_t total, const S
   return error;
 }
 
-std::string What(const std::exception_ptr& error) {
-  try {
-    std::rethrow_exception(error);
-  } catch (const std::exception& e) {
-    return e.what();
-  } catch (...) {
-    return "an unknown exception";
-  }
-}
-
 // This process's share (positions rank, rank + size, ...), then every process's, gathered:
 // each process ends with every run (and trace) at its index. A run that threw on any process
 // throws on every one (the lowest rank's message), so that none waits for the others.
@@ -92,7 +83,7 @@ void RunDistributed(const Scenario& scenario, std::size_t total, const SampleAt&
   detail::Share share;
   if (error) {
     share.ok = false;
-    share.error = What(error);
+    share.error = detail::What(error);
   } else {
     share.threads = result->threads;
     for (std::size_t i = rank; i < total; i += size) {

@@ -11,8 +11,6 @@
 #include "pneumo/model/errors.hpp"
 
 namespace pneumo::validate::detail {
-namespace {
-
 std::string What(const std::exception_ptr& error) {
   try {
     std::rethrow_exception(error);
@@ -22,6 +20,8 @@ std::string What(const std::exception_ptr& error) {
     return "an unknown exception";
   }
 }
+
+namespace {
 
 // This process's positions first, first + stride, ...; errors[j] set where task j threw.
 void RunLocal(std::size_t count, int threads, std::size_t first, std::size_t stride,

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <exception>
 #include <functional>
 #include <string>
 #include <vector>
@@ -11,6 +12,9 @@
 #include "pneumo/validate/distribution.hpp"
 
 namespace pneumo::validate::detail {
+
+// What an exception says (its what(), or "an unknown exception"), to send to other processes.
+std::string What(const std::exception_ptr& error);
 
 // `task(j)` must depend on j alone. When tasks throw, every process throws: the exception of
 // the lowest position (on another process: its message, naming the process).
