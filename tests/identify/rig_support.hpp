@@ -78,43 +78,39 @@ inline PressureRange VisitedPressures(const std::vector<identify::NamedLog>& log
   return r;
 }
 
-// Largest |q_model(w, p) - q_rig(w, p)| over p in the range (41 points) and w in
+// |q_model(w, p) - q_rig(w, p)| over p in the range (41 points) and w in
 // {-u_max, -u_max/2, -u_max/5, 0, u_max/5, u_max/2, u_max}, relative to the largest |q_rig| there:
 // the identified static characteristic against the rig's true (ISO 6358, settled spool) one.
-inline double StaticFlowError(const model::ChamberFlow& fit, const rig::RigParams& params,
-                              rig::Chamber chamber, const PressureRange& range) {
+// `max_rel` is the largest; `rms_rel` the RMS (the fit as a whole, where the maximum picks the
+// one point the polynomial form misses most).
+struct FlowErrors {
+  double max_rel{}, rms_rel{};
+};
+inline FlowErrors StaticFlowErrors(const model::ChamberFlow& fit, const rig::RigParams& params,
+                                   rig::Chamber chamber, const PressureRange& range) {
   const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V,
                                           fit.psi_neg_kg_per_s_V};
   const double u_max = rig::ValveOf(params, chamber).u_max_V;
-  double err = 0.0, scale = 0.0;
-  for (double w_rel : {-1.0, -0.5, -0.2, 0.0, 0.2, 0.5, 1.0})
-    for (int i = 0; i <= 40; ++i) {
-      const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 40.0;
-      const double truth = rig::ChamberMassFlow(params, chamber, w_rel * u_max, p);
-      err = std::max(err, std::abs(model::MassFlow(f, w_rel * u_max, p) - truth));
-      scale = std::max(scale, std::abs(truth));
-    }
-  return err / scale;
-}
-
-// StaticFlowError's grid, as the RMS of the error over the largest |q_rig|: the fit as a whole,
-// where the maximum picks the one point the polynomial form misses most.
-inline double StaticFlowRmsError(const model::ChamberFlow& fit, const rig::RigParams& params,
-                                 rig::Chamber chamber, const PressureRange& range) {
-  const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V,
-                                          fit.psi_neg_kg_per_s_V};
-  const double u_max = rig::ValveOf(params, chamber).u_max_V;
-  double sum = 0.0, scale = 0.0;
+  double err = 0.0, sum = 0.0, scale = 0.0;
   int n = 0;
   for (double w_rel : {-1.0, -0.5, -0.2, 0.0, 0.2, 0.5, 1.0})
     for (int i = 0; i <= 40; ++i, ++n) {
       const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 40.0;
       const double truth = rig::ChamberMassFlow(params, chamber, w_rel * u_max, p);
-      const double e = model::MassFlow(f, w_rel * u_max, p) - truth;
+      const double e = std::abs(model::MassFlow(f, w_rel * u_max, p) - truth);
+      err = std::max(err, e);
       sum += e * e;
       scale = std::max(scale, std::abs(truth));
     }
-  return std::sqrt(sum / n) / scale;
+  return {err / scale, std::sqrt(sum / n) / scale};
+}
+inline double StaticFlowError(const model::ChamberFlow& fit, const rig::RigParams& params,
+                              rig::Chamber chamber, const PressureRange& range) {
+  return StaticFlowErrors(fit, params, chamber, range).max_rel;
+}
+inline double StaticFlowRmsError(const model::ChamberFlow& fit, const rig::RigParams& params,
+                                 rig::Chamber chamber, const PressureRange& range) {
+  return StaticFlowErrors(fit, params, chamber, range).rms_rel;
 }
 
 }  // namespace pneumo::test
