@@ -62,7 +62,9 @@ nlohmann::json RoundsJson(const tune::TuneResult& r) {
                       {"lambda_per_s", k.gains.lambda_per_s}, {"objective", k.objective},
                       {"scenarios", k.scenarios}, {"falsifier_objective", k.falsifier_score},
                       {"falsifier_factors", validate::FactorsJson(k.falsifier_point)},
-                      {"added", k.added}, {"simulations", k.simulations}});
+                      {"added", k.added}, {"simulations", k.simulations},
+                      {"noise_replicates", {{"runs", k.replicates}, {"breaking", k.replicates_breaking},
+                                            {"worst_objective", k.replicate_score}}}});
   return rounds;
 }
 

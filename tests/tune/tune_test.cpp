@@ -124,6 +124,66 @@ TEST(TuneFalsify, FindsWhatTheSetDoesNotKnowAndOnlyThat) {
   EXPECT_TRUE(Falsify(base, g, nominal_only, nominal / *o.spec.rules[0].max, o, 0, 1000).added.empty());
 }
 
+// Noise replicates: the set's plants nearest the limit rerun under fresh sensor seeds. Measured
+// by default (nothing joins); with noise_join the worst plant joins with all its draws. What
+// joins is checked by rerunning it with validate's RunPoint, not read off the falsifier.
+TEST(TuneFalsify, NoiseReplicatesAreTheSetsPlantsUnderFreshNoise) {
+  const validate::Scenario base = ShortScenario();
+  const model::ControllerSettings g{"twisting", 15.0, 60.0, 20.0, 0.004, 10.0};
+  validate::Scenario s = base;
+  s.gains.controller = g;
+  model::TwistingLaw law(s.gains);
+  validate::ClosedLoopSimulator sim(s.trajectory, s.metrics);
+  const auto error = [&](const validate::Sample& a) {
+    return validate::RunPoint(s, a.perturbation, a.sensor_seed, &sim, &law).metrics.max_error_m;
+  };
+  const auto all = InitialScenarios(base.box, 0, 3);
+  const std::vector<validate::Sample> set(all.begin(), all.begin() + 9);  // nominal, 8 corners
+  double set_worst = 0.0;
+  for (const auto& a : set) set_worst = std::max(set_worst, error(a));
+
+  TuneOptions o;
+  o.threads = 2;
+  o.falsify_batch = 0;
+  o.falsify_budget = 1;
+  o.noise_worst_per_rule = 2;
+  o.noise_draws = 6;
+  o.spec.rules = {{"max_tracking_error", "max_error_m", std::nullopt, 100.0 * set_worst, ""}};
+  const Falsified measured = Falsify(base, g, set, 0.01, o, 0, 1000);
+  EXPECT_EQ(measured.replicates, 2u * 6u);  // two plants (one rule), six draws each
+  EXPECT_EQ(measured.replicates_breaking, 0u);
+  EXPECT_TRUE(measured.added.empty());
+  const double replicate_worst = measured.replicate_score * 100.0 * set_worst;
+  ASSERT_GT(replicate_worst, set_worst);  // some fresh draw is worse than the set's own
+
+  // A limit between the set's worst and the replicates' worst: the set meets it, a draw breaks it.
+  o.spec.rules[0].max = 0.5 * (set_worst + replicate_worst);
+  const double set_objective = set_worst / *o.spec.rules[0].max;
+  const Falsified kept = Falsify(base, g, set, set_objective, o, 0, 1000);
+  EXPECT_GE(kept.replicates_breaking, 1u);
+  EXPECT_TRUE(kept.added.empty()) << "measured only, by default";
+  o.noise_join = true;
+  const Falsified joined = Falsify(base, g, set, set_objective, o, 0, 1000);
+  ASSERT_EQ(joined.added.size(), 6u);
+  double joined_worst = 0.0;
+  for (const validate::Sample& a : joined.added) {
+    EXPECT_EQ(a.perturbation.mass, joined.added[0].perturbation.mass);  // one plant, six draws
+    EXPECT_EQ(a.perturbation.dry_friction, joined.added[0].perturbation.dry_friction);
+    bool in_set = false, seed_in_set = false;
+    for (const auto& b : set) {
+      in_set = in_set || (b.perturbation.mass == a.perturbation.mass &&
+                          b.perturbation.dry_friction == a.perturbation.dry_friction &&
+                          b.perturbation.psi_P == a.perturbation.psi_P);
+      seed_in_set = seed_in_set || b.sensor_seed == a.sensor_seed;
+    }
+    EXPECT_TRUE(in_set);
+    EXPECT_FALSE(seed_in_set);
+    joined_worst = std::max(joined_worst, error(a));
+  }
+  EXPECT_GT(joined_worst, *o.spec.rules[0].max);
+  EXPECT_DOUBLE_EQ(joined_worst, replicate_worst);
+}
+
 TEST(Tune, RefusesUnusableOptions) {
   const validate::Scenario base = ShortScenario();
   TuneOptions o;

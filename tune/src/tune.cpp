@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 #include "pneumo/model/errors.hpp"
 #include "pneumo/validate/falsify.hpp"
@@ -135,16 +136,53 @@ Falsified Falsify(const validate::Scenario& base, const model::ControllerSetting
     for (std::size_t i = 1; i < plan.size(); ++i) batch.push_back(plan.At(i));
   }
   std::vector<validate::RunRecord> runs = validate::RunSamples(current, set, mc).runs;
-  const std::vector<validate::RunRecord> batch_runs = validate::RunSamples(current, batch, mc).runs;
-  runs.insert(runs.end(), batch_runs.begin(), batch_runs.end());
-  out.simulations = runs.size();
-  out.batch = batch_runs.size();
-  if (runs.empty()) return out;
   const auto score = [&options](const validate::RunResult& run) {
     return validate::WorstRuleExcess(options.spec, run).excess;
   };
+  // Noise replicates: the set's plants nearest each rule's limit, under fresh sensor seeds. A
+  // plant can pass on one noise draw and stick short of the target on another (where a light
+  // corner's carriage comes to rest); the validation meets other draws than the set holds.
+  std::vector<validate::Sample> replicas;
+  if (options.noise_draws > 0 && !runs.empty()) {
+    std::vector<std::size_t> chosen;
+    for (const validate::Rule& rule : options.spec.rules) {
+      std::vector<double> excess(runs.size());
+      for (std::size_t i = 0; i < runs.size(); ++i)
+        excess[i] = validate::RuleExcess(rule, validate::RuleValue(rule, runs[i].result));
+      std::vector<std::size_t> order(runs.size());
+      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+      const std::size_t k = std::min(options.noise_worst_per_rule, order.size());
+      std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(k), order.end(),
+                        [&](std::size_t i, std::size_t j) { return excess[i] > excess[j] || (excess[i] == excess[j] && i < j); });
+      for (std::size_t j = 0; j < k; ++j)
+        if (std::find(chosen.begin(), chosen.end(), order[j]) == chosen.end()) chosen.push_back(order[j]);
+    }
+    const std::uint64_t noise_seed = validate::SampleSeed(options.seed, 0x6e6f6973 + round);
+    for (std::size_t c : chosen)
+      for (std::size_t d = 0; d < options.noise_draws; ++d) {
+        validate::Sample r = set[c];
+        r.sensor_seed = validate::SampleSeed(noise_seed, c * options.noise_draws + d);
+        replicas.push_back(r);
+      }
+  }
+  const std::vector<validate::RunRecord> batch_runs = validate::RunSamples(current, batch, mc).runs;
+  const std::vector<validate::RunRecord> replica_runs = validate::RunSamples(current, replicas, mc).runs;
+  out.batch = batch_runs.size();
+  out.replicates = replica_runs.size();
+  std::size_t worst_replica = 0;
+  for (std::size_t i = 0; i < replica_runs.size(); ++i) {
+    const double e = score(replica_runs[i].result);
+    out.replicates_breaking += e > 1.0 ? 1 : 0;
+    if (e > score(replica_runs[worst_replica].result)) worst_replica = i;
+  }
+  out.replicate_score = replica_runs.empty() ? 0.0 : score(replica_runs[worst_replica].result);
+  runs.insert(runs.end(), batch_runs.begin(), batch_runs.end());
+  // Measured only, unless they join: the search starting from a replicate would bring its noise in.
+  if (options.noise_join) runs.insert(runs.end(), replica_runs.begin(), replica_runs.end());
+  out.simulations = set.size() + batch_runs.size() + replica_runs.size();
+  if (runs.empty()) return out;
   validate::FalsifyOptions fo;
-  fo.budget = std::min(options.falsify_budget, std::max<std::size_t>(1, budget - std::min(budget, runs.size())));
+  fo.budget = std::min(options.falsify_budget, std::max<std::size_t>(1, budget - std::min(budget, out.simulations)));
   fo.seed = options.seed + round;
   fo.score = score;
   fo.threads = mc.threads;
@@ -158,8 +196,17 @@ Falsified Falsify(const validate::Scenario& base, const model::ControllerSetting
   std::size_t worst_batch = 0;
   for (std::size_t i = 1; i < batch_runs.size(); ++i)
     if (score(batch_runs[i].result) > score(batch_runs[worst_batch].result)) worst_batch = i;
-  const double batch_score = batch_runs.empty() ? -INFINITY : score(batch_runs[worst_batch].result);
+  double batch_score = batch_runs.empty() ? -INFINITY : score(batch_runs[worst_batch].result);
   if (joins(batch_score)) out.added.push_back(batch_runs[worst_batch].sample);
+  // With noise_join, a plant that breaks the spec on some draw joins with all its draws: one
+  // draw alone would have the search fit the gains to that realization of the noise.
+  if (options.noise_join && !replica_runs.empty()) {
+    if (joins(out.replicate_score)) {
+      const std::size_t first = worst_replica / options.noise_draws * options.noise_draws;
+      for (std::size_t i = first; i < first + options.noise_draws; ++i) out.added.push_back(replicas[i]);
+    }
+    batch_score = std::max(batch_score, out.replicate_score);
+  }
   // The search starts from the worst run: only a point beyond it is new.
   if (joins(w.score) && w.score > batch_score) {
     validate::Sample s;
@@ -252,7 +299,9 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
     // (a Latin-hypercube batch with sensor seeds of its own), then the NLopt worst-case search
     // from the worst runs of the set and the batch.
     const std::size_t left = options.budget - std::min(options.budget, search.simulations);
-    if (left < out.scenarios.size() + options.falsify_batch + 1) {
+    const std::size_t replicates =
+        options.noise_worst_per_rule * options.spec.rules.size() * options.noise_draws;
+    if (left < out.scenarios.size() + options.falsify_batch + replicates + 1) {
       search.budget_spent = true;
       r.simulations = search.simulations - before;
       out.rounds.push_back(r);
@@ -268,6 +317,14 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
     Say(options, "round %zu: falsifier, %zu fresh plants and %zu searched over the whole box: worst J = %.4g%s",
         round_index + 1, f.batch, f.searched, r.falsifier_score,
         r.added ? " (breaks the spec: added to the scenarios)" : " (no violation beyond the set's)");
+    if (f.replicates > 0)
+      Say(options, "round %zu: the set's %zu plants nearest the limits under fresh sensor noise "
+          "(%zu runs): worst J = %.4g, %zu break the spec%s", round_index + 1,
+          f.replicates / options.noise_draws, f.replicates, f.replicate_score, f.replicates_breaking,
+          options.noise_join ? "" : " (measured, not added)");
+    r.replicate_score = f.replicate_score;
+    r.replicates = f.replicates;
+    r.replicates_breaking = f.replicates_breaking;
     out.rounds.push_back(r);
     if (!r.added) {
       out.stop_reason = "the falsifier found no point of the box worse than the scenario set and the spec";

@@ -52,6 +52,14 @@ struct TuneOptions {
   std::size_t local_evaluations{50};   // gain sets tried by each local search
   std::size_t falsify_batch{256};      // fresh Latin-hypercube plants of each falsifier round
   std::size_t falsify_budget{600};     // simulations of each falsifier round's NLopt search
+  // Each falsifier round also reruns, for every rule, the set's noise_worst_per_rule plants
+  // nearest its limit under noise_draws fresh sensor seeds each (0: none): how much of the set's
+  // margin is its noise draw. Measured; with noise_join the worst such plant, when it breaks the
+  // spec, joins the set with all its draws (on the paper's trajectory over 15-50 kg no gains
+  // then meet every draw: README, tune).
+  std::size_t noise_worst_per_rule{4};
+  std::size_t noise_draws{8};
+  bool noise_join{false};
   std::size_t max_rounds{4};
   // Evaluated first; the incumbent (where a local search may start) when inside the bounds.
   std::optional<model::ControllerSettings> start;
@@ -76,6 +84,8 @@ struct Round {
   double falsifier_score{};         // worst excess the falsifier found over the whole box
   model::Perturbation falsifier_point;
   bool added{};                     // the point joined the set
+  std::size_t replicates{}, replicates_breaking{};  // the falsifier's noise replicates
+  double replicate_score{};
   std::size_t simulations{};        // of this round (search and falsifier)
 };
 
@@ -110,6 +120,8 @@ struct Falsified {
   double score{};               // the worst excess found over the whole box
   model::Perturbation point;    // where
   std::size_t batch{}, searched{}, simulations{};
+  std::size_t replicates{}, replicates_breaking{};  // noise replicates run, and breaking the spec
+  double replicate_score{};                         // their worst excess
 };
 Falsified Falsify(const validate::Scenario& base, const model::ControllerSettings& gains,
                   const std::vector<validate::Sample>& set, double set_objective,
