@@ -29,7 +29,7 @@ struct PipelineArgs {
   std::vector<std::string> logs, flows, validate_on;
   std::string initial_path, output_dir, box_path, trajectory_path, spec_path;
   std::string domain{"tube"}, plant{"model"}, mass_range;
-  std::size_t runs{1000}, budget{60000};
+  std::size_t runs{1000}, budget{60000}, noise_draws{1};
   std::uint64_t seed{1};
   std::optional<int> threads;  // unset: each step's own default
   bool json{false};
@@ -192,6 +192,7 @@ int RunPipeline(const PipelineArgs& a) {
   tu.mass_range = a.mass_range;
   if (certified) tu.start_path = certified_path;
   tu.budget = a.budget;
+  tu.noise_draws = a.noise_draws;
   tu.runs = a.runs;
   tu.seed = a.seed;
   tu.threads = a.threads.value_or(0);
@@ -288,6 +289,8 @@ Command AddPipelineCommand(CLI::App* app) {
   cmd->add_option("--mass-range", a->mass_range, "payload envelope LO:HI in kg: widens the box's mass bound");
   cmd->add_option("--budget", a->budget, "closed-loop simulations of tune's search")->check(NotNegative())
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))->capture_default_str();
+  cmd->add_option("--noise-draws", a->noise_draws, "sensor seeds per plant of tune's scenario set")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{64}))->capture_default_str();
   cmd->add_option("--seed", a->seed, "Monte Carlo seed")->check(NotNegative());
   cmd->add_option("--threads", a->threads,
                   "threads of every step (0: all cores; default: each step's own, 2 for identify and "

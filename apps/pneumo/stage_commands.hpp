@@ -104,6 +104,7 @@ struct TuneArgs {
   std::string model_path, box_path, trajectory_path, spec_path, start_path, rig_path, output_path;
   std::string plant{"model"}, domain{"tube"}, mass_range;
   std::size_t budget{60000};
+  std::size_t noise_draws{1};         // sensor seeds per plant of the scenario set
   std::size_t runs{1000};             // random runs of the final validation
   std::uint64_t seed{1};
   int threads{0};

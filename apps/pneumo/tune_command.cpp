@@ -81,6 +81,7 @@ std::string TuneCommandLine(const TuneArgs& a) {
   flag("--start", a.start_path);
   flag("--rig", a.rig_path);
   c += " --plant " + a.plant + " --domain " + a.domain + " --budget " + std::to_string(a.budget) +
+       " --noise-draws " + std::to_string(a.noise_draws) +
        " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed);
   char numbers[80];
   std::snprintf(numbers, sizeof numbers, " --sample-time %.9g --u-max %.9g", a.sample_time_s, a.u_max_V);
@@ -124,6 +125,7 @@ int RunTune(const TuneArgs& a) {
   o.seed = a.seed;
   o.threads = threads;
   o.budget = a.budget;
+  o.noise_draws_per_plant = a.noise_draws;
   if (start) {
     start->sample_time_s = a.sample_time_s;
     start->u_max_V = a.u_max_V;
@@ -132,10 +134,14 @@ int RunTune(const TuneArgs& a) {
   o.progress = [](const std::string& line) { std::cerr << "tune: " << line << std::endl; };
   o.distribution = ProcessDistribution();
   const tune::MassRange masses = tune::BoxMassRange(nominal, box);
-  std::fprintf(stderr, "tune: %s plant, true mass %.1f-%.1f kg%s, %zu scenarios to start, budget %zu "
+  const std::size_t plants = 1 + validate::kCornerCount + o.lhs_scenarios;
+  char draws[80] = "";
+  if (o.noise_draws_per_plant > 1)
+    std::snprintf(draws, sizeof draws, " (%zu plants x %zu noise draws)", plants, o.noise_draws_per_plant);
+  std::fprintf(stderr, "tune: %s plant, true mass %.1f-%.1f kg%s, %zu scenarios to start%s, budget %zu "
                "simulations, %d threads\n",
                a.plant.c_str(), masses.lo_kg, masses.hi_kg, envelope ? " (with --mass-range)" : "",
-               1 + validate::kCornerCount + o.lhs_scenarios, o.budget, threads);
+               plants * o.noise_draws_per_plant, draws, o.budget, threads);
   const tune::TuneResult t = tune::Tune(base, o);
   const model::ControllerSettings& g = t.gains;
 
@@ -268,6 +274,8 @@ Command AddTuneCommand(CLI::App* app) {
   cmd->add_option("--start", a->start_path, "pneumo.gains/1 whose gains are evaluated first")->check(CLI::ExistingFile);
   cmd->add_option("--budget", a->budget, "closed-loop simulations of the search and the falsifier")->check(NotNegative())
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))->capture_default_str();
+  cmd->add_option("--noise-draws", a->noise_draws, "sensor seeds per plant of the scenario set (1: one draw per plant)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{64}))->capture_default_str();
   cmd->add_option("--runs", a->runs, "random runs of the final validation (plus nominal and corners)")->check(NotNegative())
       ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}))->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of the scenarios, the falsifier and the validation")->check(NotNegative())->capture_default_str();

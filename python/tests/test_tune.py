@@ -15,7 +15,7 @@ class Tune(unittest.TestCase):
         cls.dir = scratch()
         cls.output = os.path.join(cls.dir.name, "gains.json")
         cls.r = pneumo.tune(data("identified_model.json"), box=data("identified_box.json"),
-                            trajectory=data("trajectory_gentle.json"), budget=2000, runs=RUNS,
+                            trajectory=data("trajectory_gentle.json"), budget=2000, noise_draws=1, runs=RUNS,
                             threads=2, output=cls.output)
 
     @classmethod
@@ -57,7 +57,7 @@ class Tune(unittest.TestCase):
         r = pneumo.tune(pneumo.read_model(data("identified_model.json")),
                         box=pneumo.read_box(data("identified_box.json")),
                         trajectory=pneumo.read_trajectory(data("trajectory_gentle.json")),
-                        budget=2000, runs=RUNS, threads=2)
+                        budget=2000, noise_draws=1, runs=RUNS, threads=2)
         self.assertNotIn("output", r)
         self.assertEqual(r["controller"], self.r["controller"])
 

@@ -1,6 +1,7 @@
 // Tune's objective and search on a short trajectory (cheap enough for the sanitizer builds).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "pneumo/tune/tune.hpp"
@@ -65,7 +66,8 @@ TEST(Tune, StaysInItsBoundsAndBudgetAndReportsTheObjectiveOfItsGains) {
   o.falsify_budget = 8;
   o.falsify_batch = 4;
   o.max_rounds = 2;
-  const std::size_t set = 1 + validate::kCornerCount + 2;
+  o.noise_draws_per_plant = 2;
+  const std::size_t set = (1 + validate::kCornerCount + 2) * 2;
   o.budget = 14 * set;
   o.start = model::ControllerSettings{"twisting", 20.0, 80.0, 30.0, 0.004, 10.0};
   const TuneResult r = Tune(base, o);
@@ -81,7 +83,9 @@ TEST(Tune, StaysInItsBoundsAndBudgetAndReportsTheObjectiveOfItsGains) {
   const Evaluation check = Evaluate(base, r.gains, r.scenarios, o.spec, 1);
   EXPECT_EQ(check.objective, r.final.objective);
   ASSERT_TRUE(r.start_objective.has_value());
-  const auto initial = InitialScenarios(base.box, 2, validate::SampleSeed(o.seed, 0x74756e65));
+  const auto initial = WithNoiseDraws(InitialScenarios(base.box, 2, validate::SampleSeed(o.seed, 0x74756e65)),
+                                      2, validate::SampleSeed(o.seed, 0x64726177));
+  ASSERT_EQ(initial.size(), set);
   EXPECT_EQ(*r.start_objective, Evaluate(base, *o.start, initial, o.spec, 1).objective);
 }
 
@@ -124,9 +128,8 @@ TEST(TuneFalsify, FindsWhatTheSetDoesNotKnowAndOnlyThat) {
   EXPECT_TRUE(Falsify(base, g, nominal_only, nominal / *o.spec.rules[0].max, o, 0, 1000).added.empty());
 }
 
-// Noise replicates: the set's plants nearest the limit rerun under fresh sensor seeds. Measured
-// by default (nothing joins); with noise_join the worst plant joins with all its draws. What
-// joins is checked by rerunning it with validate's RunPoint, not read off the falsifier.
+// Noise replicates: every run of the set again under fresh sensor seeds, measured and counted;
+// nothing joins the set.
 TEST(TuneFalsify, NoiseReplicatesAreTheSetsPlantsUnderFreshNoise) {
   const validate::Scenario base = ShortScenario();
   const model::ControllerSettings g{"twisting", 15.0, 60.0, 20.0, 0.004, 10.0};
@@ -146,42 +149,43 @@ TEST(TuneFalsify, NoiseReplicatesAreTheSetsPlantsUnderFreshNoise) {
   o.threads = 2;
   o.falsify_batch = 0;
   o.falsify_budget = 1;
-  o.noise_worst_per_rule = 2;
   o.noise_draws = 6;
   o.spec.rules = {{"max_tracking_error", "max_error_m", std::nullopt, 100.0 * set_worst, ""}};
   const Falsified measured = Falsify(base, g, set, 0.01, o, 0, 1000);
-  EXPECT_EQ(measured.replicates, 2u * 6u);  // two plants (one rule), six draws each
+  EXPECT_EQ(measured.replicates, 9u * 6u);  // every run of the set, six fresh draws each
   EXPECT_EQ(measured.replicates_breaking, 0u);
   EXPECT_TRUE(measured.added.empty());
   const double replicate_worst = measured.replicate_score * 100.0 * set_worst;
   ASSERT_GT(replicate_worst, set_worst);  // some fresh draw is worse than the set's own
 
-  // A limit between the set's worst and the replicates' worst: the set meets it, a draw breaks it.
+  // A limit between the set's worst and the replicates' worst: the set meets it, a draw breaks
+  // it; it is counted, and nothing joins.
   o.spec.rules[0].max = 0.5 * (set_worst + replicate_worst);
-  const double set_objective = set_worst / *o.spec.rules[0].max;
-  const Falsified kept = Falsify(base, g, set, set_objective, o, 0, 1000);
+  const Falsified kept = Falsify(base, g, set, set_worst / *o.spec.rules[0].max, o, 0, 1000);
   EXPECT_GE(kept.replicates_breaking, 1u);
-  EXPECT_TRUE(kept.added.empty()) << "measured only, by default";
-  o.noise_join = true;
-  const Falsified joined = Falsify(base, g, set, set_objective, o, 0, 1000);
-  ASSERT_EQ(joined.added.size(), 6u);
-  double joined_worst = 0.0;
-  for (const validate::Sample& a : joined.added) {
-    EXPECT_EQ(a.perturbation.mass, joined.added[0].perturbation.mass);  // one plant, six draws
-    EXPECT_EQ(a.perturbation.dry_friction, joined.added[0].perturbation.dry_friction);
-    bool in_set = false, seed_in_set = false;
-    for (const auto& b : set) {
-      in_set = in_set || (b.perturbation.mass == a.perturbation.mass &&
-                          b.perturbation.dry_friction == a.perturbation.dry_friction &&
-                          b.perturbation.psi_P == a.perturbation.psi_P);
-      seed_in_set = seed_in_set || b.sensor_seed == a.sensor_seed;
+  EXPECT_LE(kept.replicates_breaking, kept.replicates);
+  EXPECT_TRUE(kept.added.empty());
+}
+
+// Each plant under its own seed, then under fresh ones, draw-major.
+TEST(TuneNoiseDraws, EveryPlantUnderItsOwnSeedThenFreshOnes) {
+  const auto plants = InitialScenarios(validate::ScaledBox(model::UncertaintyBox{}, 0.2), 2, 5);
+  const auto set = WithNoiseDraws(plants, 3, 11);
+  ASSERT_EQ(set.size(), 3 * plants.size());
+  std::vector<std::uint64_t> seeds;
+  for (std::size_t d = 0; d < 3; ++d)
+    for (std::size_t i = 0; i < plants.size(); ++i) {
+      const validate::Sample& s = set[d * plants.size() + i];
+      EXPECT_EQ(s.perturbation.mass, plants[i].perturbation.mass);
+      EXPECT_EQ(s.perturbation.psi_N, plants[i].perturbation.psi_N);
+      if (d == 0) {
+        EXPECT_EQ(s.sensor_seed, plants[i].sensor_seed);
+      }
+      seeds.push_back(s.sensor_seed);
     }
-    EXPECT_TRUE(in_set);
-    EXPECT_FALSE(seed_in_set);
-    joined_worst = std::max(joined_worst, error(a));
-  }
-  EXPECT_GT(joined_worst, *o.spec.rules[0].max);
-  EXPECT_DOUBLE_EQ(joined_worst, replicate_worst);
+  std::sort(seeds.begin(), seeds.end());
+  EXPECT_EQ(std::adjacent_find(seeds.begin(), seeds.end()), seeds.end()) << "every draw its own seed";
+  EXPECT_EQ(WithNoiseDraws(plants, 1, 11).size(), plants.size());
 }
 
 TEST(Tune, RefusesUnusableOptions) {
@@ -192,7 +196,7 @@ TEST(Tune, RefusesUnusableOptions) {
   o.bounds.ratio_min = 1.0;                             // alpha_M > alpha_m is required
   EXPECT_THROW(Tune(base, o), std::invalid_argument);
   o.bounds = {};
-  o.budget = 10;                                        // not one evaluation of 153 scenarios
+  o.budget = 10;                                        // not one evaluation of 3 x 153 scenarios
   EXPECT_THROW(Tune(base, o), std::invalid_argument);
 }
 

@@ -116,6 +116,18 @@ void Say(const TuneOptions& o, const char* format, auto... args) {
 
 }  // namespace
 
+std::vector<validate::Sample> WithNoiseDraws(const std::vector<validate::Sample>& plants,
+                                             std::size_t draws, std::uint64_t seed) {
+  std::vector<validate::Sample> out = plants;
+  for (std::size_t d = 1; d < draws; ++d)
+    for (std::size_t i = 0; i < plants.size(); ++i) {
+      validate::Sample s = plants[i];
+      s.sensor_seed = validate::SampleSeed(validate::SampleSeed(seed, d), i);
+      out.push_back(s);
+    }
+  return out;
+}
+
 Falsified Falsify(const validate::Scenario& base, const model::ControllerSettings& gains,
                    const std::vector<validate::Sample>& set, double set_objective,
                    const TuneOptions& options, std::size_t round, std::size_t budget) {
@@ -139,31 +151,13 @@ Falsified Falsify(const validate::Scenario& base, const model::ControllerSetting
   const auto score = [&options](const validate::RunResult& run) {
     return validate::WorstRuleExcess(options.spec, run).excess;
   };
-  // Noise replicates: the set's plants nearest each rule's limit, under fresh sensor seeds. A
-  // plant can pass on one noise draw and stick short of the target on another (where a light
-  // corner's carriage comes to rest); the validation meets other draws than the set holds.
+  // Noise replicates: every run of the set again under fresh sensor seeds. A plant can pass on
+  // one noise draw and break the spec on another (where a stuck carriage rests within its
+  // stiction band follows the noise); the validation meets other draws than the set holds.
   std::vector<validate::Sample> replicas;
-  if (options.noise_draws > 0 && !runs.empty()) {
-    std::vector<std::size_t> chosen;
-    for (const validate::Rule& rule : options.spec.rules) {
-      std::vector<double> excess(runs.size());
-      for (std::size_t i = 0; i < runs.size(); ++i)
-        excess[i] = validate::RuleExcess(rule, validate::RuleValue(rule, runs[i].result));
-      std::vector<std::size_t> order(runs.size());
-      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-      const std::size_t k = std::min(options.noise_worst_per_rule, order.size());
-      std::partial_sort(order.begin(), order.begin() + std::ptrdiff_t(k), order.end(),
-                        [&](std::size_t i, std::size_t j) { return excess[i] > excess[j] || (excess[i] == excess[j] && i < j); });
-      for (std::size_t j = 0; j < k; ++j)
-        if (std::find(chosen.begin(), chosen.end(), order[j]) == chosen.end()) chosen.push_back(order[j]);
-    }
-    const std::uint64_t noise_seed = validate::SampleSeed(options.seed, 0x6e6f6973 + round);
-    for (std::size_t c : chosen)
-      for (std::size_t d = 0; d < options.noise_draws; ++d) {
-        validate::Sample r = set[c];
-        r.sensor_seed = validate::SampleSeed(noise_seed, c * options.noise_draws + d);
-        replicas.push_back(r);
-      }
+  if (options.noise_draws > 0) {
+    replicas = WithNoiseDraws(set, options.noise_draws + 1, validate::SampleSeed(options.seed, 0x6e6f6973 + round));
+    replicas.erase(replicas.begin(), replicas.begin() + std::ptrdiff_t(set.size()));  // the set's own draws
   }
   const std::vector<validate::RunRecord> batch_runs = validate::RunSamples(current, batch, mc).runs;
   const std::vector<validate::RunRecord> replica_runs = validate::RunSamples(current, replicas, mc).runs;
@@ -177,8 +171,7 @@ Falsified Falsify(const validate::Scenario& base, const model::ControllerSetting
   }
   out.replicate_score = replica_runs.empty() ? 0.0 : score(replica_runs[worst_replica].result);
   runs.insert(runs.end(), batch_runs.begin(), batch_runs.end());
-  // Measured only, unless they join: the search starting from a replicate would bring its noise in.
-  if (options.noise_join) runs.insert(runs.end(), replica_runs.begin(), replica_runs.end());
+  // Measured only: the search starting from a replicate would bring its noise draw in.
   out.simulations = set.size() + batch_runs.size() + replica_runs.size();
   if (runs.empty()) return out;
   validate::FalsifyOptions fo;
@@ -196,17 +189,8 @@ Falsified Falsify(const validate::Scenario& base, const model::ControllerSetting
   std::size_t worst_batch = 0;
   for (std::size_t i = 1; i < batch_runs.size(); ++i)
     if (score(batch_runs[i].result) > score(batch_runs[worst_batch].result)) worst_batch = i;
-  double batch_score = batch_runs.empty() ? -INFINITY : score(batch_runs[worst_batch].result);
+  const double batch_score = batch_runs.empty() ? -INFINITY : score(batch_runs[worst_batch].result);
   if (joins(batch_score)) out.added.push_back(batch_runs[worst_batch].sample);
-  // With noise_join, a plant that breaks the spec on some draw joins with all its draws: one
-  // draw alone would have the search fit the gains to that realization of the noise.
-  if (options.noise_join && !replica_runs.empty()) {
-    if (joins(out.replicate_score)) {
-      const std::size_t first = worst_replica / options.noise_draws * options.noise_draws;
-      for (std::size_t i = first; i < first + options.noise_draws; ++i) out.added.push_back(replicas[i]);
-    }
-    batch_score = std::max(batch_score, out.replicate_score);
-  }
   // The search starts from the worst run: only a point beyond it is new.
   if (joins(w.score) && w.score > batch_score) {
     validate::Sample s;
@@ -241,8 +225,10 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
   TuneResult out;
   // Sensor seeds of their own: the validation that follows (seed `options.seed`) meets other
   // noise than the gains were tuned on, even at the corners.
-  out.scenarios = InitialScenarios(base.box, options.lhs_scenarios,
-                                   validate::SampleSeed(options.seed, 0x74756e65));
+  out.scenarios = WithNoiseDraws(InitialScenarios(base.box, options.lhs_scenarios,
+                                                  validate::SampleSeed(options.seed, 0x74756e65)),
+                                 std::max<std::size_t>(1, options.noise_draws_per_plant),
+                                 validate::SampleSeed(options.seed, 0x64726177));
   Search search{.base = &base, .options = &options, .set = &out.scenarios, .current = nullptr,
                 .simulations = 0, .evaluations = 0, .budget_spent = false, .best = INFINITY,
                 .best_x = {}, .best_eval = {}};
@@ -299,8 +285,7 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
     // (a Latin-hypercube batch with sensor seeds of its own), then the NLopt worst-case search
     // from the worst runs of the set and the batch.
     const std::size_t left = options.budget - std::min(options.budget, search.simulations);
-    const std::size_t replicates =
-        options.noise_worst_per_rule * options.spec.rules.size() * options.noise_draws;
+    const std::size_t replicates = out.scenarios.size() * options.noise_draws;
     if (left < out.scenarios.size() + options.falsify_batch + replicates + 1) {
       search.budget_spent = true;
       r.simulations = search.simulations - before;
@@ -318,10 +303,9 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
         round_index + 1, f.batch, f.searched, r.falsifier_score,
         r.added ? " (breaks the spec: added to the scenarios)" : " (no violation beyond the set's)");
     if (f.replicates > 0)
-      Say(options, "round %zu: the set's %zu plants nearest the limits under fresh sensor noise "
-          "(%zu runs): worst J = %.4g, %zu break the spec%s", round_index + 1,
-          f.replicates / options.noise_draws, f.replicates, f.replicate_score, f.replicates_breaking,
-          options.noise_join ? "" : " (measured, not added)");
+      Say(options, "round %zu: the set under %zu fresh sensor seeds per run: worst J = %.4g, %zu of "
+          "%zu runs break the spec (measured, not added)", round_index + 1, options.noise_draws,
+          f.replicate_score, f.replicates_breaking, f.replicates);
     r.replicate_score = f.replicate_score;
     r.replicates = f.replicates;
     r.replicates_breaking = f.replicates_breaking;
@@ -330,7 +314,11 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
       out.stop_reason = "the falsifier found no point of the box worse than the scenario set and the spec";
       break;
     }
-    for (validate::Sample s : found) {
+    // A found plant joins under its own draw and fresh ones, as every plant of the set.
+    const std::vector<validate::Sample> joining = WithNoiseDraws(
+        found, std::max<std::size_t>(1, options.noise_draws_per_plant),
+        validate::SampleSeed(options.seed, 0x64726177 + round_index + 1));
+    for (validate::Sample s : joining) {
       s.index = out.scenarios.size();
       out.scenarios.push_back(s);
     }

@@ -47,19 +47,19 @@ struct TuneOptions {
   std::size_t lhs_scenarios{24};       // Latin-hypercube points of the initial set
   std::uint64_t seed{1};               // scenarios' sensor seeds and the falsifier's NLopt seed
   int threads{1};
+  // Every plant of the set runs under this many sensor seeds (its own and fresh ones): where a
+  // stuck carriage rests within its stiction band follows the noise, and gains tuned on one draw
+  // per plant meet heavier tails on the validation's draws (README, tune). The cost is linear.
+  std::size_t noise_draws_per_plant{1};
   std::size_t budget{60000};           // closed-loop simulations of the search and falsifier
   std::size_t global_evaluations{120};  // gain sets tried by the global search (first round)
   std::size_t local_evaluations{50};   // gain sets tried by each local search
   std::size_t falsify_batch{256};      // fresh Latin-hypercube plants of each falsifier round
   std::size_t falsify_budget{600};     // simulations of each falsifier round's NLopt search
-  // Each falsifier round also reruns, for every rule, the set's noise_worst_per_rule plants
-  // nearest its limit under noise_draws fresh sensor seeds each (0: none): how much of the set's
-  // margin is its noise draw. Measured; with noise_join the worst such plant, when it breaks the
-  // spec, joins the set with all its draws (on the paper's trajectory over 15-50 kg no gains
-  // then meet every draw: README, tune).
-  std::size_t noise_worst_per_rule{4};
-  std::size_t noise_draws{8};
-  bool noise_join{false};
+  // Each falsifier round also reruns every run of the set under noise_draws fresh sensor seeds
+  // (0: none): how often the spec breaks on other noise than the set's. Measured and reported,
+  // not added.
+  std::size_t noise_draws{4};
   std::size_t max_rounds{4};
   // Evaluated first; the incumbent (where a local search may start) when inside the bounds.
   std::optional<model::ControllerSettings> start;
@@ -106,6 +106,11 @@ struct TuneResult {
 // validation meets other sensor noise than the gains were tuned on.
 std::vector<validate::Sample> InitialScenarios(const model::UncertaintyBox& box, std::size_t lhs,
                                                std::uint64_t seed);
+
+// `plants` with each plant `draws` times: first under its own sensor seed, then under seeds
+// derived from (`seed`, draw, position); draw-major, so that the first plants.size() are `plants`.
+std::vector<validate::Sample> WithNoiseDraws(const std::vector<validate::Sample>& plants,
+                                             std::size_t draws, std::uint64_t seed);
 
 // J of `gains` over `set` (base.gains supplies the nominal model and the sample time).
 Evaluation Evaluate(const validate::Scenario& base, const model::ControllerSettings& gains,
