@@ -15,7 +15,10 @@
 // validate's worst-case search (NLopt) from the worst runs, scoring a run by its worst excess.
 // The batch's worst plant and the search's point each join S when worse than both the spec
 // (excess > 1) and the set (excess > J), and the search goes on. Tuning stops when the falsifier finds no such point within its budget, after
-// max_rounds, or when the simulation budget is spent.
+// max_rounds, or when the simulation budget is spent. Each falsifier round also reruns every run
+// of S under fresh sensor seeds and reports how many break the spec: J is over S's own draws, and
+// where a stuck carriage rests follows the noise. noise_draws_per_plant > 1 puts each plant in S
+// under that many seeds.
 #pragma once
 
 #include <cstddef>
