@@ -163,13 +163,11 @@ Falsified Falsify(const validate::Scenario& base, const model::ControllerSetting
   const std::vector<validate::RunRecord> replica_runs = validate::RunSamples(current, replicas, mc).runs;
   out.batch = batch_runs.size();
   out.replicates = replica_runs.size();
-  std::size_t worst_replica = 0;
-  for (std::size_t i = 0; i < replica_runs.size(); ++i) {
-    const double e = score(replica_runs[i].result);
+  for (const validate::RunRecord& run : replica_runs) {
+    const double e = score(run.result);
     out.replicates_breaking += e > 1.0 ? 1 : 0;
-    if (e > score(replica_runs[worst_replica].result)) worst_replica = i;
+    out.replicate_score = std::max(out.replicate_score, e);
   }
-  out.replicate_score = replica_runs.empty() ? 0.0 : score(replica_runs[worst_replica].result);
   runs.insert(runs.end(), batch_runs.begin(), batch_runs.end());
   // Measured only: the search starting from a replicate would bring its noise draw in.
   out.simulations = set.size() + batch_runs.size() + replica_runs.size();
