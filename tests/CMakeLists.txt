@@ -63,6 +63,10 @@ if(PNEUMO_SLOW_TESTS AND TARGET pneumo::tune)
     add_dependencies(pneumo_tune_slow_tests pneumo pneumo-run)
   endif()
 endif()
+# Held-out fidelity over rig configurations: four identifications of 60 s of logs each.
+if(PNEUMO_SLOW_TESTS AND TARGET pneumo::identify)
+  pneumo_add_tests(identify_heldout pneumo::identify pneumo::rig)
+endif()
 
 # README.md's example blocks, run and compared by scripts/readme-examples.py (stdlib Python 3).
 # ReadmeExamples.CheckerCanFail feeds it fragments whose outputs are known (any build);

@@ -24,6 +24,8 @@ struct RecordArgs {
   double prbs_amplitude_V{1.5};
   double dither_V{0.3};  // holds
   double hold_ms{40.0};  // holds
+  double chirp_s{0.0};
+  double chirp_amplitude_m{rig::TrackingExperimentOptions{}.chirp_amplitude_m};
   double mass_kg{0.0};  // 0: the rig file's mass
   double kp_V_per_m{rig::TrackingExperimentOptions{}.kp_V_per_m};
   double kd_V_s_per_m{rig::TrackingExperimentOptions{}.kd_V_s_per_m};
@@ -31,6 +33,10 @@ struct RecordArgs {
 };
 
 void RunRecord(const RecordArgs& args) {
+  if (!(args.chirp_s < args.duration_s))
+    throw CLI::ValidationError("--chirp-s", "the chirp (" + std::to_string(args.chirp_s) +
+                                                " s) must be shorter than --duration (" +
+                                                std::to_string(args.duration_s) + " s)");
   rig::RigParams params =
       args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
   model::CheckWritable(args.output_path);  // before the experiment, not after
@@ -45,6 +51,8 @@ void RunRecord(const RecordArgs& args) {
   options.kp_V_per_m = args.kp_V_per_m;
   options.kd_V_s_per_m = args.kd_V_s_per_m;
   options.seed = args.seed;
+  options.chirp_s = args.chirp_s;
+  options.chirp_amplitude_m = args.chirp_amplitude_m;
   const model::RigLog log = rig::RecordTrackingExperiment(params, options);
   model::WriteLog(args.output_path, log);
 
@@ -101,6 +109,13 @@ void AddRecordCommand(CLI::App* app) {
       ->check(apps::Positive())
       ->check(apps::FiniteRange(0.0, 1e6))
       ->capture_default_str();
+  sub->add_option("--chirp-s", args->chirp_s,
+                  "End with this many seconds of a 0.2-3 Hz chirp about the last position [s]")
+      ->check(apps::FiniteRange(0.0, 86400.0))
+      ->capture_default_str();
+  sub->add_option("--chirp-amplitude", args->chirp_amplitude_m, "Chirp amplitude [m]")
+      ->check(apps::FiniteRange(0.0, 10.0))
+      ->capture_default_str();
   sub->add_option("--mass", args->mass_kg, "Moving mass [kg] (default: the rig file's, 27)")
       ->check(apps::Positive())
       ->check(apps::FiniteRange(0.0, 1e4));
@@ -120,7 +135,9 @@ void AddRecordCommand(CLI::App* app) {
       "Example:\n"
       "  pneumo-rig record --experiment tracking --mass 17 --duration 20 --seed 2 \\\n"
       "      -o data/logs/tracking_17kg.csv\n"
-      "  pneumo-rig record --experiment holds --dither-V 0.3 --hold-ms 40 --duration 60 -o holds.csv");
+      "  pneumo-rig record --experiment holds --dither-V 0.3 --hold-ms 40 --duration 60 -o holds.csv\n"
+      "  pneumo-rig record --experiment holds --dither-V 0.5 --duration 30 --chirp-s 10 \\\n"
+      "      --chirp-amplitude 0.04 -o held_out.csv");
   sub->callback([args] { RunRecord(*args); });
 }
 

@@ -63,10 +63,21 @@ model::RigLog RecordTrackingExperiment(const RigParams& params,
   PNEUMO_THROW_UNLESS(options.prbs_clock_samples >= 1,
                       "RecordTrackingExperiment: prbs_clock_samples must be >= 1");
   PNEUMO_THROW_UNLESS(options.u_max_V > 0.0, "RecordTrackingExperiment: u_max_V must be > 0");
+  PNEUMO_THROW_UNLESS(options.chirp_s >= 0.0 && options.chirp_s < options.duration_s,
+                      "RecordTrackingExperiment: chirp_s must be in [0, duration_s)");
 
   RandomReferenceOptions reference_options = options.reference;
-  reference_options.duration_s = options.duration_s;
+  reference_options.duration_s = options.duration_s - options.chirp_s;
   const model::Trajectory reference = RandomReference(reference_options, options.seed);
+  const double chirp_start_s = options.duration_s - options.chirp_s;
+  const double chirp_centre_m = reference.At(chirp_start_s).y_m;
+  const auto reference_at = [&](double t) {
+    if (options.chirp_s <= 0.0 || t < chirp_start_s) return reference.At(t).y_m;
+    const double tau = t - chirp_start_s;
+    const double cycles = options.chirp_f0_Hz * tau + (options.chirp_f1_Hz - options.chirp_f0_Hz) *
+                                                          tau * tau / (2.0 * options.chirp_s);
+    return chirp_centre_m + options.chirp_amplitude_m * std::sin(2.0 * M_PI * cycles);
+  };
 
   VirtualRig rig(params,
                  {.max_step_s = options.max_step_s,
@@ -101,7 +112,7 @@ model::RigLog RecordTrackingExperiment(const RigParams& params,
     m.y_m = RoundTo(m.y_m, 1e7);
     m.v_m_s = RoundTo(m.v_m_s, 1e6);
     if ((m.status & model::kStatusEndStop) != 0) ++end_stop_samples;
-    const double y_ref = reference.At(t).y_m;
+    const double y_ref = reference_at(t);
     if (k % static_cast<std::size_t>(options.prbs_clock_samples) == 0) {
       excitation_V = options.dither == Dither::kRandomLevel
                          ? Uniform(&levels, -options.prbs_amplitude_V, options.prbs_amplitude_V)
@@ -143,6 +154,11 @@ model::RigLog RecordTrackingExperiment(const RigParams& params,
       {"prbs_clock_samples", std::to_string(options.prbs_clock_samples)},
       {"end_stop_samples", std::to_string(end_stop_samples)},
   };
+  if (options.chirp_s > 0.0) {
+    log.metadata.push_back({"chirp_s", Number(options.chirp_s)});
+    log.metadata.push_back({"chirp_amplitude_m", Number(options.chirp_amplitude_m)});
+    log.metadata.push_back({"chirp_Hz", Number(options.chirp_f0_Hz) + "-" + Number(options.chirp_f1_Hz)});
+  }
   return log;
 }
 

@@ -135,6 +135,34 @@ TEST(TrackingExperiment, HoldsExperimentHoldsRandomLevelsWithinTheDither) {
   EXPECT_GT(hi, 0.2);
 }
 
+// The chirp tail: the reference is the random one up to duration - chirp_s, then
+// y_end + A sin(2 pi (f0 tau + (f1 - f0) tau^2 / (2 T))), computed here from the formula.
+TEST(TrackingExperiment, ChirpTailFollowsTheLinearChirpAboutWhereTheMovesEnd) {
+  TrackingExperimentOptions options = HoldsExperiment(8.0, 0.3, 0.04, 0.004, 6);
+  options.chirp_s = 4.0;
+  options.chirp_amplitude_m = 0.03;
+  const model::RigLog log = RecordTrackingExperiment(DefaultRigParams(), options);
+  RandomReferenceOptions moves = options.reference;
+  moves.duration_s = 4.0;
+  const model::Trajectory reference = RandomReference(moves, options.seed);
+  const double centre = reference.At(4.0).y_m;
+  int chirp_samples = 0;
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    const double t = log.t_s[k];
+    double expected = reference.At(t).y_m;
+    if (t >= 4.0) {
+      const double tau = t - 4.0;
+      expected = centre + 0.03 * std::sin(2.0 * M_PI * (0.2 * tau + 2.8 * tau * tau / 8.0));
+      ++chirp_samples;
+    }
+    EXPECT_NEAR(log.y_ref_m[k], expected, 5.1e-8) << "t = " << t;  // y_ref logged to 0.1 um
+  }
+  EXPECT_EQ(chirp_samples, 1000);
+  EXPECT_EQ(MetadataValue(log.metadata, "chirp_Hz"), "0.2-3");
+  options.chirp_s = 8.0;
+  EXPECT_THROW(RecordTrackingExperiment(DefaultRigParams(), options), std::exception);
+}
+
 TEST(FlowBench, RecordsTheStaticCharacteristicWithPositiveFlowIntoTheChamber) {
   FlowBenchOptions options;
   options.relative_noise = 0.0;

@@ -52,6 +52,13 @@ struct TrackingExperimentOptions {
   std::uint64_t seed{1};             // reference, PRBS and sensor noise
   double max_step_s{2.5e-4};         // integration step of the rig
   RandomReferenceOptions reference;  // its duration_s is replaced by duration_s above
+  // The last chirp_s of the log track a linear chirp about where the random reference ends:
+  // y_end + chirp_amplitude_m sin(2 pi (f0 tau + (f1 - f0) tau^2 / (2 chirp_s))), f0 to f1 Hz
+  // (a held-out experiment of another kind than the fitting logs' moves). 0: none.
+  double chirp_s{0.0};
+  double chirp_amplitude_m{0.05};
+  double chirp_f0_Hz{0.2};
+  double chirp_f1_Hz{3.0};
   std::string name{"tracking"};      // the log's `experiment` metadata
 };
 
