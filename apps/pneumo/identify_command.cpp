@@ -103,6 +103,20 @@ int RunIdentify(const IdentifyArgs& args) {
   options.autodiff_segments = args.autodiff;
   options.flow_degree = args.flow_degree;
   options.valve_prior_rel = args.valve_prior_rel;
+  if (args.valve_lag_ms == "auto") {
+    options.estimate_valve_lag = true;
+  } else {
+    std::size_t used = 0;
+    double lag_ms = std::nan("");
+    try {
+      lag_ms = std::stod(args.valve_lag_ms, &used);
+    } catch (const std::exception&) {
+    }
+    if (used != args.valve_lag_ms.size() || !(lag_ms >= 0.0 && lag_ms <= 100.0))
+      throw CLI::ValidationError("--valve-lag-ms", "'" + args.valve_lag_ms +
+                                                       "' is neither a lag in [0, 100] ms nor auto");
+    options.valve_lag_s = 1e-3 * lag_ms;
+  }
   options.segment_length_s = args.segment_length_s;
   options.num_threads = ThreadsOrAllCores(args.threads);
   identify::IdentifyResult result = identify::Identify(logs, initial, flows, options, validation);
@@ -163,6 +177,15 @@ int RunIdentify(const IdentifyArgs& args) {
                 "(fit.breakaway_friction_N; validation's model plant breaks loose there)\n",
                 result.breakaway_ratio * m.mechanics.dry_friction_N, result.breakaway_ratio);
     if (!result.valve_prior_note.empty()) std::printf("valve prior: %s\n", result.valve_prior_note.c_str());
+    if (result.valve_lag_estimated) {
+      std::printf("valve lag: %.3g ms, estimated (the logs' simulated-pressure fit by lag:",
+                  1e3 * result.valve_lag_s);
+      for (const auto& [lag_s, fit] : result.valve_lag_scores)
+        std::printf(" %.3g ms %.2f %%", 1e3 * lag_s, fit);
+      std::printf(")\n");
+    } else if (result.valve_lag_s > 0.0) {
+      std::printf("valve lag: %.3g ms (--valve-lag-ms)\n", 1e3 * result.valve_lag_s);
+    }
     if (!result.dead_volumes_note.empty())
       std::printf("dead volumes: %s\n", result.dead_volumes_note.c_str());
     PrintFit("fit:", result.logs);
@@ -212,6 +235,10 @@ Command AddIdentifyCommand(CLI::App* app) {
       "fixed: at the initial model's values; auto: estimated when the data determine them "
       "(relative sd < 10 %), else fixed, saying why; free: estimated")
       ->check(CLI::IsMember({"auto", "free", "fixed"}))
+      ->capture_default_str();
+  cmd->add_option("--valve-lag-ms", args->valve_lag_ms,
+                  "first-order lag of the valves' spools [ms] that u goes through before the "
+                  "static flow functions, or auto: estimated from the logs (0-6 ms)")
       ->capture_default_str();
   cmd->add_option("--valve-prior", args->valve_prior_rel,
                   "with one valve benched: the other chamber's flows tied to its bench within this "

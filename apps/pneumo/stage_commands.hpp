@@ -22,6 +22,7 @@ struct IdentifyArgs {
   bool free_dead_volumes{false};  // shorthand for dead_volumes "free"
   std::string dead_volumes{"fixed"};
   double valve_prior_rel{identify::IdentifyOptions{}.valve_prior_rel};  // --valve-prior
+  std::string valve_lag_ms{"0"};  // --valve-lag-ms: a number of ms, or "auto"
   bool autodiff{false};
   std::string box_out;
   std::string plot_dir;

@@ -17,10 +17,24 @@ constexpr int kOrder = 3;
 
 }  // namespace
 
+std::shared_ptr<const model::RigLog> SpoolLog(const model::RigLog& log, double lag_s) {
+  auto out = std::make_shared<model::RigLog>(log);
+  double x = log.u_V.empty() ? 0.0 : log.u_V[0];
+  for (std::size_t i = 0; i + 1 < log.size(); ++i) {
+    const double u = log.u_V[i], h = log.t_s[i + 1] - log.t_s[i];
+    if (!(h > 0.0)) continue;  // CheckLog reports time that does not advance
+    const double decay = std::exp(-h / lag_s);
+    out->u_V[i] = u + (x - u) * (lag_s / h) * (1.0 - decay);
+    x = u + (x - u) * decay;
+  }
+  return out;
+}
+
 PreparedLog Prepare(const NamedLog& named, const model::Model& initial,
                     const IdentifyOptions& options) {
-  const model::RigLog& log = named.log;
   PreparedLog p;
+  if (options.valve_lag_s > 0.0) p.spool_log = SpoolLog(named.log, options.valve_lag_s);
+  const model::RigLog& log = p.spool_log ? *p.spool_log : named.log;
   p.name = named.name;
   p.log = &log;
   p.n = log.size();

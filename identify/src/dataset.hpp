@@ -2,6 +2,7 @@
 // levels, and each sample interval's mode (private).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,7 +17,9 @@ enum class IntervalMode : signed char { kSlow = 0, kForward = 1, kBackward = -1 
 
 struct PreparedLog {
   std::string name;
-  const model::RigLog* log{};
+  const model::RigLog* log{};  // the named log's, or spool_log's
+  // The log with u replaced by the spool's mean position over each interval (valve_lag_s > 0).
+  std::shared_ptr<const model::RigLog> spool_log;
   std::size_t n{};
   double sample_time_s{};
   std::vector<double> p_P, p_N;      // smoothed pressures [Pa]
@@ -64,6 +67,11 @@ X Rk4AcrossInterval(X x, int sub, double hs, const Rate& rate) {
   }
   return x;
 }
+
+// The log with each interval's u replaced by the spool's mean position over it: u held over
+// [t_i, t_i+1] (zero-order hold) moves the spool by dx/dt = (u - x) / lag from x(t_0) = u_0, and
+// that mean is u_i + (x_i - u_i) (lag / h) (1 - e^(-h/lag)). The last sample's u is kept.
+std::shared_ptr<const model::RigLog> SpoolLog(const model::RigLog& log, double lag_s);
 
 PreparedLog Prepare(const NamedLog& log, const model::Model& initial,
                     const IdentifyOptions& options);

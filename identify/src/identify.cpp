@@ -195,13 +195,16 @@ void ApplyCoverage(IdentifyResult* r, const std::vector<PreparedLog>& prepared,
 
 // One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
 IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Model& initial,
-                            const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
+                            const std::vector<NamedFlow>& flows, const IdentifyOptions& asked,
                             const std::vector<NamedLog>& validation_logs) {
+  const IdentifyOptions& options = asked;
   const bool free_volumes = options.dead_volumes == DeadVolumes::kFree;
   PNEUMO_THROW_UNLESS(options.flow_degree >= 0 && options.flow_degree <= 5,
                       "IdentifyOptions: flow_degree in 0..5");
   PNEUMO_THROW_UNLESS(options.max_flow_degree >= 1 && options.max_flow_degree <= 5,
                       "IdentifyOptions: max_flow_degree in 1..5");
+  PNEUMO_THROW_UNLESS(options.valve_lag_s >= 0.0 && options.valve_lag_s <= 0.1,
+                      "IdentifyOptions: valve_lag_s in [0, 0.1] s");
   PNEUMO_THROW_UNLESS(options.segment_length_s > 0.0 && options.integration_step_s > 0.0 &&
                           options.prediction_horizon_s > 0.0 && options.mass_prior_rel > 0.0 &&
                           options.huber_threshold > 0.0 &&
@@ -219,23 +222,25 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
   if (const std::string problem = InitialProblem(initial); !problem.empty())
     return fail(IdentifyStatus::kInvalidInput, problem);
 
+  std::string bench_problem;
+  const auto bench = BenchOf(flows, initial, options, &bench_problem);
+  if (!bench_problem.empty()) return fail(IdentifyStatus::kInvalidInput, bench_problem);
+  double u_max = 0.0;
+  for (const auto& log : logs)
+    for (double u : log.log.u_V) u_max = std::max(u_max, std::abs(u));
   std::vector<PreparedLog> prepared;
   prepared.reserve(logs.size());
-  double u_max = 0.0;
   for (const auto& log : logs) {
     prepared.push_back(detail::Prepare(log, initial, options));
     if (const auto problem = detail::CheckLog(prepared.back(), initial, /*need_motion=*/true))
       return fail(problem->excitation ? IdentifyStatus::kInsufficientExcitation
                                       : IdentifyStatus::kInvalidInput,
                   problem->message);
-    for (double u : log.log.u_V) u_max = std::max(u_max, std::abs(u));
   }
+  result.valve_lag_s = options.valve_lag_s;
   bool has_negative = false, has_positive = false;
   for (const auto& log : logs)
     for (double u : log.log.u_V) has_negative |= u < 0.0, has_positive |= u > 0.0;
-  std::string bench_problem;
-  const auto bench = BenchOf(flows, initial, options, &bench_problem);
-  if (!bench_problem.empty()) return fail(IdentifyStatus::kInvalidInput, bench_problem);
 
   // 1. Equation error and the flow degree.
   const detail::EquationErrorResult ee =
@@ -413,6 +418,7 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
         {"sliding_velocity_fraction", options.sliding_velocity_fraction},
         {"flow_bench_rel_sigma", options.flow_bench_rel_sigma},
         {"valve_prior_rel", options.valve_prior_rel},
+        {"valve_lag_s", asked.valve_lag_s}, {"estimate_valve_lag", asked.estimate_valve_lag},
         {"max_iterations", options.max_iterations},
         {"function_tolerance", options.function_tolerance},
         {"prediction_horizon_s", options.prediction_horizon_s}}}};
@@ -456,9 +462,64 @@ const char* ToString(DeadVolumes mode) {
   return "?";
 }
 
+namespace {
+
+// The spool lag, when asked to estimate it: a fit at each lag of 0, 1, ..., 6 ms and then at the
+// best one's +-0.5 ms (no covariance, no coverage, the dead volumes fixed), scored by the logs'
+// simulated-pressure fit (mean % of both chambers, the pressure equations driven by the logs'
+// u, y, v). On the virtual rig that score peaks at the rig's own lag (2 and 3 ms, tested); a
+// score from the equation-error fits alone did not (it ran to the range's end on two rigs).
+IdentifyResult IdentifyEstimatingLag(const std::vector<NamedLog>& logs,
+                                     const model::Model& initial,
+                                     const std::vector<NamedFlow>& flows,
+                                     const IdentifyOptions& options,
+                                     const std::vector<NamedLog>& validation_logs) {
+  IdentifyOptions scan = options;
+  scan.estimate_valve_lag = false;
+  scan.compute_covariance = false;
+  scan.coverage.enabled = false;
+  if (scan.dead_volumes == DeadVolumes::kAuto) scan.dead_volumes = DeadVolumes::kFixed;
+  std::vector<std::pair<double, double>> scores;
+  const auto score_at = [&](double lag_s) {
+    scan.valve_lag_s = lag_s;
+    const IdentifyResult r = Identify(logs, initial, flows, scan, {});
+    double score = -1e300;
+    if (r.ok()) {
+      score = 0.0;
+      for (const LogFit& f : r.logs) score += 0.5 * (f.p_P_fit_percent + f.p_N_fit_percent);
+      score /= static_cast<double>(r.logs.size());
+      if (!std::isfinite(score)) score = -1e300;
+    }
+    scores.emplace_back(lag_s, score);
+    return score;
+  };
+  double best_lag = 0.0, best = -1e300;
+  for (int k = 0; k <= 6; ++k)
+    if (const double s = score_at(1e-3 * k); s > best) best = s, best_lag = 1e-3 * k;
+  for (const double lag_s : {best_lag - 0.5e-3, best_lag + 0.5e-3})
+    if (lag_s >= 0.0)
+      if (const double s = score_at(lag_s); s > best) best = s, best_lag = lag_s;
+  std::sort(scores.begin(), scores.end());
+  IdentifyOptions final_options = options;
+  final_options.estimate_valve_lag = false;
+  final_options.valve_lag_s = best_lag;
+  IdentifyResult r = Identify(logs, initial, flows, final_options, validation_logs);
+  r.valve_lag_estimated = true;
+  r.valve_lag_scores.clear();
+  for (const auto& [lag_s, s] : scores)
+    if (s > -1e299) r.valve_lag_scores.emplace_back(lag_s, s);
+  if (r.model.fit.is_object() && r.model.fit.contains("valve_lag"))
+    r.model.fit["valve_lag"] = ResultToJson(r).at("fit").at("valve_lag");
+  return r;
+}
+
+}  // namespace
+
 IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& initial,
                         const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
                         const std::vector<NamedLog>& validation_logs) {
+  if (options.estimate_valve_lag)
+    return IdentifyEstimatingLag(logs, initial, flows, options, validation_logs);
   PNEUMO_THROW_UNLESS(options.dead_volume_max_rel_sd > 0.0,
                       "IdentifyOptions: dead_volume_max_rel_sd must be positive");
   const auto& g = initial.geometry;

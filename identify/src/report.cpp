@@ -42,6 +42,18 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
                             {"acceleration_m_s2", r.friction_rate.acceleration_m_s2},
                             {"sliding_samples", r.friction_rate.samples}};
   if (!r.valve_prior_note.empty()) fit["valve_prior"] = r.valve_prior_note;
+  {
+    nlohmann::json lag = {{"lag_s", r.valve_lag_s}, {"estimated", r.valve_lag_estimated},
+                          {"meaning", "first-order spool lag the logs' u was put through before "
+                                      "the static flow functions (dx/dt = (u - x) / lag)"}};
+    if (!r.valve_lag_scores.empty()) {
+      nlohmann::json scores = nlohmann::json::array();
+      for (const auto& [lag_s, fit_percent] : r.valve_lag_scores)
+        scores.push_back({{"lag_s", lag_s}, {"pressure_fit_percent", fit_percent}});
+      lag["scores"] = scores;
+    }
+    fit["valve_lag"] = lag;
+  }
   if (!r.dead_volumes_note.empty())
     fit["dead_volumes"] = {{"estimated", r.dead_volumes_estimated}, {"note", r.dead_volumes_note}};
   fit["degree_criterion"] =

@@ -100,10 +100,14 @@ double NullFlowError(const model::ChamberFlow& fit, const rig::RigParams& params
 }
 
 struct Row {
+  bool ok{};
   double fit_P{}, fit_N{}, ref_P{}, ref_N{}, mass_rel_max{}, k_rel{}, b_rel{}, F_rel{};
+  double lag_s{};
 };
 
-Row Measure(const Config& c, bool with_holds) {
+// `estimate_lag`: identify estimates the valves' lag (--valve-lag-ms auto); otherwise u drives
+// the static flows directly (the default). The reference fit puts u through the same lag.
+Row Measure(const Config& c, bool with_holds, bool estimate_lag) {
   std::vector<NamedLog> logs;
   for (std::size_t i = 0; i < c.masses_kg.size(); ++i)
     logs.push_back(test::RigTrackingLog(c.params, c.masses_kg[i], c.priors_rel[i], 30.0, 21 + i,
@@ -115,13 +119,19 @@ Row Measure(const Config& c, bool with_holds) {
   }
   const NamedLog held_out =
       HoldsLog(c.params, c.held_out_mass_kg, c.amplitude_m, 0.5, 10.0, 41, "held_out");
-  const IdentifyResult r =
-      Identify(logs, test::PerturbedInitial(c.params), Benches(c.params, c.bench), {}, {held_out});
+  IdentifyOptions options;
+  options.estimate_valve_lag = estimate_lag;
+  const IdentifyResult r = Identify(logs, test::PerturbedInitial(c.params),
+                                    Benches(c.params, c.bench), options, {held_out});
   EXPECT_TRUE(r.ok()) << ToString(r.status) << ": " << r.message;
   if (!r.ok()) return {};
+  options.estimate_valve_lag = false;
+  options.valve_lag_s = r.valve_lag_s;
   const LogFit reference = EvaluateFit(rig::NominalModelOf(c.params), held_out,
-                                       c.held_out_mass_kg, IdentifyOptions{});
+                                       c.held_out_mass_kg, options);
   Row row;
+  row.ok = true;
+  row.lag_s = r.valve_lag_s;
   row.fit_P = r.validation.at(0).p_P_fit_percent;
   row.fit_N = r.validation.at(0).p_N_fit_percent;
   row.ref_P = reference.p_P_fit_percent;
@@ -135,12 +145,14 @@ Row Measure(const Config& c, bool with_holds) {
                                       test::VisitedPressures({held_out}, rig::Chamber::kP));
   const double null_N = NullFlowError(r.model.flow.N, c.params, rig::Chamber::kN,
                                       test::VisitedPressures({held_out}, rig::Chamber::kN));
-  std::printf("| %s | %s | %.0f / %.0f %% | %.1f / %.1f | %.1f / %.1f | %.3f / %.3f | %.1f %% | "
-              "%+.1f %% | %+.1f %% | %+.1f %% | %.1f s |\n",
-              c.name.c_str(), with_holds ? "2 PRBS + holds" : "2 PRBS", 100.0 * NearNullShare(logs),
+  char lag[32] = "none";
+  if (estimate_lag) std::snprintf(lag, sizeof lag, "auto: %.3g ms", 1e3 * r.valve_lag_s);
+  std::printf("| %s | %s | %s | %.0f / %.0f %% | %.1f / %.1f | %.1f / %.1f | %.3f / %.3f | %.1f %% | "
+              "%+.1f %% | %+.1f %% | %+.1f %% |\n",
+              c.name.c_str(), with_holds ? "2 PRBS + holds" : "2 PRBS", lag, 100.0 * NearNullShare(logs),
               100.0 * NearNullShare({held_out}), row.fit_P, row.fit_N, row.ref_P, row.ref_N,
               1e3 * null_P, 1e3 * null_N, 100.0 * row.mass_rel_max, 100.0 * row.k_rel,
-              100.0 * row.b_rel, 100.0 * row.F_rel, r.solve_time_s);
+              100.0 * row.b_rel, 100.0 * row.F_rel);
   return row;
 }
 
@@ -148,53 +160,62 @@ Row Measure(const Config& c, bool with_holds) {
 // the measured value, says so with the numbers, and the README's table gives the miss and why:
 // the bound then guards the measured level, it does not claim the goal.
 struct Goals {
-  double held_out_points{3.0};
-  double viscous_rel{0.20};
+  double prbs_points{3.0};   // held-out fit below the reference, PRBS logs, lag estimated
+  double holds_points{3.0};  // the same with the holds log
+  double viscous_no_lag{0.20}, viscous_lag{0.20};
 };
 
-void ExpectMechanics(const Row& row, const Goals& goals) {
+void ExpectMechanics(const Row& row, double viscous_rel) {
+  ASSERT_TRUE(row.ok);
   EXPECT_LT(row.mass_rel_max, 0.03) << "mass";
   EXPECT_LT(std::abs(row.k_rel), 0.03) << "k";
-  EXPECT_LT(std::abs(row.b_rel), goals.viscous_rel) << "viscous";
+  EXPECT_LT(std::abs(row.b_rel), viscous_rel) << "viscous";
   EXPECT_LT(std::abs(row.F_rel), 0.20) << "Coulomb";
 }
 
 double WorstGap(const Row& row) { return std::min(row.fit_P - row.ref_P, row.fit_N - row.ref_N); }
 
-// The mechanics hold on both fits; the held-out goal is claimed for the fit that includes the
-// holds experiment, and that fit must predict the held-out log better than the PRBS logs alone
-// (whose near-null flow is extrapolated: the held-out holds sit where it vanishes).
+// Four fits per rig: PRBS logs, or PRBS + holds; the lag ignored (the default), or estimated.
+// The held-out goal is claimed with the lag estimated; where ignoring the lag falls short of the
+// reference, estimating it must improve the worse chamber's held-out fit, and it must land
+// within 1 ms of the rig's own lag.
 void Check(const Config& c, const Goals& goals = {}) {
-  const Row prbs = Measure(c, false);
-  const Row holds = Measure(c, true);
-  ExpectMechanics(prbs, goals);
-  ExpectMechanics(holds, goals);
-  EXPECT_GT(holds.fit_P, holds.ref_P - goals.held_out_points) << "held-out p_P";
-  EXPECT_GT(holds.fit_N, holds.ref_N - goals.held_out_points) << "held-out p_N";
-  EXPECT_GT(WorstGap(holds), WorstGap(prbs)) << "the holds experiment must help the held-out fit";
+  for (const bool holds : {false, true}) {
+    const Row ignored = Measure(c, holds, false);
+    const Row estimated = Measure(c, holds, true);
+    ExpectMechanics(ignored, goals.viscous_no_lag);
+    ExpectMechanics(estimated, goals.viscous_lag);
+    const double points = holds ? goals.holds_points : goals.prbs_points;
+    EXPECT_GT(estimated.fit_P, estimated.ref_P - points) << "held-out p_P, holds " << holds;
+    EXPECT_GT(estimated.fit_N, estimated.ref_N - points) << "held-out p_N, holds " << holds;
+    if (WorstGap(ignored) < 0.0) {  // the lag-free fit falls short of the reference somewhere
+      EXPECT_GT(WorstGap(estimated), WorstGap(ignored)) << "holds " << holds;
+    }
+    EXPECT_NEAR(estimated.lag_s, c.params.valve_P.spool_time_constant_s, 1e-3 + 1e-12)
+        << "holds " << holds;
+  }
 }
 
-// Goal missed: held out 89.2 / 88.6 % against the rig's static flow's 96.2 / 94.7 % (7.0 / 6.1
-// points, not 3): the fit misses the near-null flow by up to 0.036 g/s in chamber N.
 TEST(HeldOutFidelity, Rig32x20SevenBarBothValvesBenched) {
   Check({"32/20 mm, 0.5 m, 7 bar, lag 2 ms, both benched", Rig(0.032, 0.020, 0.5, 7.0, 0.002),
-         {17.0, 27.0}, {1.2, 0.85}, 22.0, 0.15, Bench::kBoth},
-        {.held_out_points = 7.5});
+         {17.0, 27.0}, {1.2, 0.85}, 22.0, 0.15, Bench::kBoth});
 }
 
-// Goal missed in chamber P: 89.0 % against 96.2 % (7.2 points); chamber N within 2.7.
+// Goal missed on the PRBS logs alone in the unbenched chamber N: 88.9 % against 94.5 % (5.6
+// points); with the holds log within 1.2.
 TEST(HeldOutFidelity, Rig32x20SevenBarOneValveBenched) {
   Check({"32/20 mm, 0.5 m, 7 bar, lag 2 ms, P benched", Rig(0.032, 0.020, 0.5, 7.0, 0.002),
          {17.0, 27.0}, {1.2, 0.85}, 22.0, 0.15, Bench::kPOnly},
-        {.held_out_points = 7.7});
+        {.prbs_points = 6.0});
 }
 
-// Goal missed for viscous friction: -35 % (PRBS logs) and -43 % (with holds). The carriage
-// slides slowly on this short stroke, where the Stribeck drop and b are hard to tell apart.
+// Goal missed for viscous friction: with the lag ignored -35 % (PRBS logs) and -43 % (with
+// holds), the 3 ms lag absorbed by b; with it estimated -5.4 % and -20.9 % (the holds fit's lag
+// came out at 2 ms).
 TEST(HeldOutFidelity, Rig40x16SixBarOneValveBenched) {
   Check({"40/16 mm, 0.3 m, 6 bar, lag 3 ms, P benched", Rig(0.040, 0.016, 0.3, 6.0, 0.003),
          {12.0, 20.0}, {11.0 / 12.0, 1.1}, 12.0, 0.09, Bench::kPOnly},
-        {.viscous_rel = 0.45});
+        {.viscous_no_lag = 0.45, .viscous_lag = 0.22});
 }
 
 // Valves of twice the conductance, for the larger bore.

@@ -98,6 +98,14 @@ struct IdentifyOptions {
   // in the output-error fit. 0 (the default): no tie. Not the default yet: on the README's
   // one-bench example a 5 % tie widens the logs-derived box (the logs disagree with it there).
   double valve_prior_rel{0.0};
+  // First-order lag of the valves' spools [s]: the flow functions are static, so the logs' u
+  // drives them through dx/dt = (u - x) / lag, as its mean over each sample interval. 0: none
+  // (u itself). A 2 ms lag ignored biases the near-null flow by ~0.05 g/s on the virtual rig,
+  // enough to move a held pressure by bars (README, held-out fidelity).
+  double valve_lag_s{0.0};
+  // Estimate valve_lag_s from the logs instead (ChooseValveLag in identify.cpp): the lag in
+  // 0-6 ms whose equation-error flows best simulate the logs' pressures.
+  bool estimate_valve_lag{false};
   // Segment residuals differentiated by Ceres' autodiff (jets through eq. 1-4 and the RK4 steps)
   // instead of the analytic forward sensitivities: the same Jacobian, about ten times slower.
   bool autodiff_segments{false};
@@ -176,6 +184,11 @@ struct IdentifyResult {
   std::string dead_volumes_note;
   // With one valve benched: which chamber was tied to the benched valve's flows, and how closely.
   std::string valve_prior_note;
+  // The spool lag the logs' u went through (IdentifyOptions::valve_lag_s or its estimate), and
+  // when estimated each candidate's score: the logs' mean simulated-pressure fit [%].
+  double valve_lag_s{};
+  bool valve_lag_estimated{false};
+  std::vector<std::pair<double, double>> valve_lag_scores;  // (lag [s], fit [%])
   // A data-derived bound on dry_friction_rate_N_per_s (reported in fit.friction_rate; the box
   // keeps its default until tune passes on the data-derived box): a Stribeck curve F_c + dF exp(-(v/v_s)^2)
   // fitted to the sliding friction they show; the rate is its steepest slope dF sqrt(2/e) / v_s
