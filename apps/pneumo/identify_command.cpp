@@ -74,6 +74,23 @@ void CheckIdentifyOutputs(const IdentifyArgs& args) {
   if (!args.plot_dir.empty()) CheckOutputDirectory("--plot", args.plot_dir);
 }
 
+void SetValveLag(const std::string& text, identify::IdentifyOptions* options) {
+  if (text == "auto") {
+    options->estimate_valve_lag = true;
+    return;
+  }
+  std::size_t used = 0;
+  double lag_ms = std::nan("");
+  try {
+    lag_ms = std::stod(text, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != text.size() || !(lag_ms >= 0.0 && lag_ms <= 100.0))
+    throw CLI::ValidationError("--valve-lag-ms",
+                               "'" + text + "' is neither a lag in [0, 100] ms nor auto");
+  options->valve_lag_s = 1e-3 * lag_ms;
+}
+
 int RunIdentify(const IdentifyArgs& args) {
   // Every input and every output before the fit: a failing command leaves its outputs as they were.
   const model::Model initial = model::ReadModel(args.initial_path);
@@ -103,20 +120,7 @@ int RunIdentify(const IdentifyArgs& args) {
   options.autodiff_segments = args.autodiff;
   options.flow_degree = args.flow_degree;
   options.valve_prior_rel = args.valve_prior_rel;
-  if (args.valve_lag_ms == "auto") {
-    options.estimate_valve_lag = true;
-  } else {
-    std::size_t used = 0;
-    double lag_ms = std::nan("");
-    try {
-      lag_ms = std::stod(args.valve_lag_ms, &used);
-    } catch (const std::exception&) {
-    }
-    if (used != args.valve_lag_ms.size() || !(lag_ms >= 0.0 && lag_ms <= 100.0))
-      throw CLI::ValidationError("--valve-lag-ms", "'" + args.valve_lag_ms +
-                                                       "' is neither a lag in [0, 100] ms nor auto");
-    options.valve_lag_s = 1e-3 * lag_ms;
-  }
+  SetValveLag(args.valve_lag_ms, &options);
   options.segment_length_s = args.segment_length_s;
   options.num_threads = ThreadsOrAllCores(args.threads);
   identify::IdentifyResult result = identify::Identify(logs, initial, flows, options, validation);

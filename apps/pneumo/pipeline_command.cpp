@@ -29,6 +29,8 @@ struct PipelineArgs {
   std::vector<std::string> logs, flows, validate_on;
   std::string initial_path, output_dir, box_path, trajectory_path, spec_path;
   std::string domain{"tube"}, plant{"model"}, mass_range;
+  // identify's --dead-volumes and --valve-lag-ms (its defaults)
+  std::string dead_volumes{IdentifyArgs{}.dead_volumes}, valve_lag_ms{IdentifyArgs{}.valve_lag_ms};
   std::size_t runs{1000}, budget{60000}, noise_draws{1};
   std::uint64_t seed{1};
   std::optional<int> threads;  // unset: each step's own default
@@ -95,6 +97,10 @@ int RunPipeline(const PipelineArgs& a) {
       }
   for (const std::string& path : a.flows) (void)model::ReadFlow(path);
   if (!a.mass_range.empty()) (void)tune::ParseMassRange(a.mass_range);
+  {
+    identify::IdentifyOptions unused;
+    SetValveLag(a.valve_lag_ms, &unused);
+  }
   if (!a.box_path.empty()) (void)model::ReadBox(a.box_path);
   if (!a.trajectory_path.empty())
     CheckTrajectoryFits(model::ReadTrajectory(a.trajectory_path), a.trajectory_path, initial, a.initial_path);
@@ -145,6 +151,8 @@ int RunPipeline(const PipelineArgs& a) {
   id.trajectory_path = a.trajectory_path;  // the coverage report's operating trajectory
   id.box_out = box_path;
   id.output = model_path;
+  id.dead_volumes = a.dead_volumes;
+  id.valve_lag_ms = a.valve_lag_ms;
   if (a.threads) id.threads = *a.threads;
   if (const int rc = RunIdentify(id); rc != 0) {
     std::printf("pipeline: identification failed; stopping (nothing after %s was written but %s)\n",
@@ -291,6 +299,10 @@ Command AddPipelineCommand(CLI::App* app) {
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))->capture_default_str();
   cmd->add_option("--noise-draws", a->noise_draws, "sensor seeds per plant of tune's scenario set")
       ->check(CLI::Range(std::size_t{1}, std::size_t{64}))->capture_default_str();
+  cmd->add_option("--dead-volumes", a->dead_volumes, "identify's --dead-volumes")
+      ->check(CLI::IsMember({"fixed", "auto", "free"}))->capture_default_str();
+  cmd->add_option("--valve-lag-ms", a->valve_lag_ms,
+                  "identify's --valve-lag-ms: the valves' spool lag [ms], or auto")->capture_default_str();
   cmd->add_option("--seed", a->seed, "Monte Carlo seed")->check(NotNegative());
   cmd->add_option("--threads", a->threads,
                   "threads of every step (0: all cores; default: each step's own, 2 for identify and "

@@ -39,6 +39,8 @@ struct IdentifyArgs {
 };
 
 int RunIdentify(const IdentifyArgs& args);
+// --valve-lag-ms: a lag in [0, 100] ms, or "auto" (estimated); throws CLI::ValidationError.
+void SetValveLag(const std::string& text, identify::IdentifyOptions* options);
 
 // pneumo synthesize: exit 0 when certified gains were written (for the full box or the largest
 // fraction of it that has gains), 1 when none exist.

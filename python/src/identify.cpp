@@ -36,8 +36,18 @@ py::dict Identify(const py::list& log_args, const py::object& initial_arg, const
                   const py::list& validate_on, const std::string& dead_volumes, bool autodiff,
                   int flow_degree, double segment_length_s, int threads, const py::object& trajectory,
                   const py::object& operating_gains, bool no_coverage, const py::object& output,
-                  const py::object& box_out, const py::object& plot) {
+                  const py::object& box_out, const py::object& plot,
+                  const py::object& valve_lag_ms) {
   // The CLI's option checks (identify_command.cpp, AddIdentifyCommand).
+  std::string lag = py::isinstance<py::str>(valve_lag_ms)
+                        ? valve_lag_ms.cast<std::string>()
+                        : std::to_string(valve_lag_ms.cast<double>());
+  try {
+    identify::IdentifyOptions unused;
+    apps::SetValveLag(lag, &unused);
+  } catch (const std::exception& e) {
+    throw py::value_error("valve_lag_ms: " + std::string(e.what()));
+  }
   if (dead_volumes != "auto" && dead_volumes != "free" && dead_volumes != "fixed")
     throw py::value_error("dead_volumes must be 'auto', 'free' or 'fixed', found '" + dead_volumes + "'");
   CheckRange("flow_degree", flow_degree, 0, 5);
@@ -57,6 +67,7 @@ py::dict Identify(const py::list& log_args, const py::object& initial_arg, const
         FileArg(operating_gains, "operating_gains", FileKind::kGains, dir, "operating_gains.json");
   a.no_coverage = no_coverage;
   a.dead_volumes = dead_volumes;
+  a.valve_lag_ms = lag;
   a.autodiff = autodiff;
   a.flow_degree = flow_degree;
   a.segment_length_s = segment_length_s;
@@ -97,12 +108,13 @@ void RegisterIdentify(py::module_& m) {
         py::arg("threads") = d.threads, py::arg("trajectory") = py::none(),
         py::arg("operating_gains") = py::none(), py::arg("no_coverage") = d.no_coverage,
         py::arg("output") = py::none(), py::arg("box_out") = py::none(),
-        py::arg("plot") = py::none(),
+        py::arg("plot") = py::none(), py::arg("valve_lag_ms") = 0.0,
         R"(Fits the actuator model (eq. 1-4) to rig logs: `pneumo identify` itself.
 
 logs, validate_on: pneumo.log/1 paths or log dicts (held-out logs for validate_on); initial: the
 pneumo.model/1 whose geometry, gas and supply are taken as measured (path or dict); flows:
-pneumo.flow/1 flow-bench data; the other keywords are the CLI's flags (--dead-volumes, --autodiff,
+pneumo.flow/1 flow-bench data; valve_lag_ms: the valves' spool lag in ms, or "auto" to estimate
+it (--valve-lag-ms); the other keywords are the CLI's flags (--dead-volumes, --autodiff,
 --flow-degree, --segment-length, --threads, --trajectory, --operating-gains, --no-coverage, -o,
 --box-out, --plot) with its defaults. A dict is written to a temporary file first, whose path
 names it in the result. Files are written only when the fit converged.

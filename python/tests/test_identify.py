@@ -145,6 +145,16 @@ class Identify(unittest.TestCase):
             pneumo.identify(LOGS, initial=data("nominal_model.json"), dead_volumes="loose")
         with self.assertRaises(ValueError):
             pneumo.identify(LOGS, initial=data("nominal_model.json"), threads=-1)
+        with self.assertRaises(ValueError):
+            pneumo.identify(LOGS, initial=data("nominal_model.json"), valve_lag_ms="soon")
+        with self.assertRaises(ValueError):
+            pneumo.identify(LOGS, initial=data("nominal_model.json"), valve_lag_ms=-1.0)
+
+    def test_valve_lag_reaches_the_fit(self):
+        r = pneumo.identify(LOGS[:1], initial=data("nominal_model.json"), valve_lag_ms=2.0)
+        self.assertEqual(r["status"], "converged")
+        self.assertEqual(r["fit"]["valve_lag"]["lag_s"], 0.002)
+        self.assertFalse(r["fit"]["valve_lag"]["estimated"])
 
 
 if __name__ == "__main__":

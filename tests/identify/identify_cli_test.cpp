@@ -198,3 +198,38 @@ TEST(IdentifyCommand, LogWithoutExcitationExitsNonZeroWithTheReasonAndWritesNoMo
 }
 
 }  // namespace
+
+namespace {
+
+// --valve-lag-ms: a given lag is recorded in the model (fit.valve_lag) and said; a value that is
+// neither a number of ms in [0, 100] nor auto is exit 2 naming the option, before anything is
+// written, in identify and in the pipeline.
+TEST(IdentifyCommand, ValveLagIsRecordedAndABadOneIsRefusedBeforeWriting) {
+  const auto dir = TempDir();
+  const std::string log = kData + "/logs/tracking_17kg.csv";
+  const std::string initial = " --initial " + kData + "/nominal_model.json";
+  const Output r = RunCommand(kPneumo + " identify " + log + initial + " --valve-lag-ms 2 -o " +
+                              (dir / "model.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("valve lag: 2 ms (--valve-lag-ms)"));
+  const pneumo::model::Model m = pneumo::model::ReadModel((dir / "model.json").string());
+  EXPECT_EQ(m.fit.at("valve_lag").at("lag_s").get<double>(), 0.002);
+  EXPECT_FALSE(m.fit.at("valve_lag").at("estimated").get<bool>());
+  EXPECT_EQ(m.provenance.at("options").at("valve_lag_s").get<double>(), 0.002);
+
+  for (const std::string bad : {"2x", "-1", "101", "nan"}) {
+    const Output b = RunCommand(kPneumo + " identify " + log + initial + " --valve-lag-ms " + bad +
+                                " -o " + (dir / "bad_model.json").string());
+    EXPECT_EQ(b.exit_code, 2) << bad << "\n" << b.out;
+    EXPECT_THAT(b.out, HasSubstr("--valve-lag-ms")) << bad;
+    EXPECT_THAT(b.out, HasSubstr("'" + bad + "' is neither a lag in [0, 100] ms nor auto")) << bad;
+    EXPECT_FALSE(std::filesystem::exists(dir / "bad_model.json")) << bad;
+  }
+  const Output p = RunCommand(kPneumo + " pipeline " + log + initial + " --valve-lag-ms 2x -o " +
+                              (dir / "pipeline").string());
+  EXPECT_EQ(p.exit_code, 2) << p.out;
+  EXPECT_THAT(p.out, HasSubstr("'2x' is neither a lag in [0, 100] ms nor auto"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "pipeline"));
+}
+
+}  // namespace
