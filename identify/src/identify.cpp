@@ -195,9 +195,8 @@ void ApplyCoverage(IdentifyResult* r, const std::vector<PreparedLog>& prepared,
 
 // One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
 IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Model& initial,
-                            const std::vector<NamedFlow>& flows, const IdentifyOptions& asked,
+                            const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
                             const std::vector<NamedLog>& validation_logs) {
-  const IdentifyOptions& options = asked;
   const bool free_volumes = options.dead_volumes == DeadVolumes::kFree;
   PNEUMO_THROW_UNLESS(options.flow_degree >= 0 && options.flow_degree <= 5,
                       "IdentifyOptions: flow_degree in 0..5");
@@ -418,7 +417,7 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
         {"sliding_velocity_fraction", options.sliding_velocity_fraction},
         {"flow_bench_rel_sigma", options.flow_bench_rel_sigma},
         {"valve_prior_rel", options.valve_prior_rel},
-        {"valve_lag_s", asked.valve_lag_s}, {"estimate_valve_lag", asked.estimate_valve_lag},
+        {"valve_lag_s", options.valve_lag_s}, {"estimate_valve_lag", options.estimate_valve_lag},
         {"max_iterations", options.max_iterations},
         {"function_tolerance", options.function_tolerance},
         {"prediction_horizon_s", options.prediction_horizon_s}}}};
@@ -467,8 +466,8 @@ namespace {
 // The spool lag, when asked to estimate it: a fit at each lag of 0, 1, ..., 6 ms and then at the
 // best one's +-0.5 ms (no covariance, no coverage, the dead volumes fixed), scored by the logs'
 // simulated-pressure fit (mean % of both chambers, the pressure equations driven by the logs'
-// u, y, v). On the virtual rig that score peaks at the rig's own lag (2 and 3 ms, tested); a
-// score from the equation-error fits alone did not (it ran to the range's end on two rigs).
+// u, y, v). On four virtual rigs it lands within 1 ms of the rig's lag (tests/identify_heldout);
+// a score from the equation-error fits alone did not (it ran to the range's end on two rigs).
 IdentifyResult IdentifyEstimatingLag(const std::vector<NamedLog>& logs,
                                      const model::Model& initial,
                                      const std::vector<NamedFlow>& flows,
@@ -510,6 +509,8 @@ IdentifyResult IdentifyEstimatingLag(const std::vector<NamedLog>& logs,
     if (s > -1e299) r.valve_lag_scores.emplace_back(lag_s, s);
   if (r.model.fit.is_object() && r.model.fit.contains("valve_lag"))
     r.model.fit["valve_lag"] = ResultToJson(r).at("fit").at("valve_lag");
+  if (r.model.provenance.contains("options"))  // what was asked: the estimate
+    r.model.provenance["options"]["estimate_valve_lag"] = true;
   return r;
 }
 

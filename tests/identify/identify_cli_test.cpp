@@ -216,6 +216,7 @@ TEST(IdentifyCommand, ValveLagIsRecordedAndABadOneIsRefusedBeforeWriting) {
   EXPECT_EQ(m.fit.at("valve_lag").at("lag_s").get<double>(), 0.002);
   EXPECT_FALSE(m.fit.at("valve_lag").at("estimated").get<bool>());
   EXPECT_EQ(m.provenance.at("options").at("valve_lag_s").get<double>(), 0.002);
+  EXPECT_FALSE(m.provenance.at("options").at("estimate_valve_lag").get<bool>());
 
   for (const std::string bad : {"2x", "-1", "101", "nan"}) {
     const Output b = RunCommand(kPneumo + " identify " + log + initial + " --valve-lag-ms " + bad +
