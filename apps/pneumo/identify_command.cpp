@@ -186,7 +186,9 @@ int RunIdentify(const IdentifyArgs& args) {
                   1e3 * result.valve_lag_s);
       for (const auto& [lag_s, fit] : result.valve_lag_scores)
         std::printf(" %.3g ms %.2f %%", 1e3 * lag_s, fit);
-      std::printf(")\n");
+      std::printf(")%s\n", result.valve_lag_s >= 6e-3
+                               ? "; at the end of the candidates' range, the lag may be longer"
+                               : "");
     } else if (result.valve_lag_s > 0.0) {
       std::printf("valve lag: %.3g ms (--valve-lag-ms)\n", 1e3 * result.valve_lag_s);
     }
@@ -242,7 +244,7 @@ Command AddIdentifyCommand(CLI::App* app) {
       ->capture_default_str();
   cmd->add_option("--valve-lag-ms", args->valve_lag_ms,
                   "first-order lag of the valves' spools [ms] that u goes through before the "
-                  "static flow functions, or auto: estimated from the logs (0-6 ms)")
+                  "static flow functions, or auto: estimated from the logs (0-6.5 ms)")
       ->capture_default_str();
   cmd->add_option("--valve-prior", args->valve_prior_rel,
                   "with one valve benched: the other chamber's flows tied to its bench within this "

@@ -22,7 +22,7 @@ std::shared_ptr<const model::RigLog> SpoolLog(const model::RigLog& log, double l
   double x = log.u_V.empty() ? 0.0 : log.u_V[0];
   for (std::size_t i = 0; i + 1 < log.size(); ++i) {
     const double u = log.u_V[i], h = log.t_s[i + 1] - log.t_s[i];
-    if (!(h > 0.0)) continue;  // CheckLog reports time that does not advance
+    if (!(h > 0.0)) continue;  // time that does not advance: ReadLog refuses such logs
     const double decay = std::exp(-h / lag_s);
     out->u_V[i] = u + (x - u) * (lag_s / h) * (1.0 - decay);
     x = u + (x - u) * decay;

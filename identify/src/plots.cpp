@@ -156,8 +156,13 @@ const LogFit* FitOf(const std::vector<LogFit>& fits, const std::string& name) {
 std::vector<std::string> WritePlots(const IdentifyResult& result,
                                     const std::vector<NamedLog>& logs,
                                     const std::vector<NamedFlow>& flows,
-                                    const IdentifyOptions& options, const std::string& directory,
+                                    const IdentifyOptions& asked, const std::string& directory,
                                     const std::vector<NamedLog>& validation_logs) {
+  // The model's pressures as the fit simulated them: u through the lag it used (estimated or
+  // given), so the figures and the fit percentages beside them agree.
+  IdentifyOptions options = asked;
+  options.valve_lag_s = result.valve_lag_s;
+  options.estimate_valve_lag = false;
   namespace fs = std::filesystem;
   const fs::path dir(directory);
   std::error_code ec;

@@ -84,9 +84,16 @@ py::dict SimulatePressures(const py::object& model_arg, const py::object& log_ar
   const model::Model m = ModelArg(model_arg, "model");
   const model::RigLog log = LogArg(log_arg, NameOf(log_arg, "log"));
   identify::PressureTrace trace;
+  // u through the valve lag the model was fitted with (fit.valve_lag), as identify's plots.
+  identify::IdentifyOptions options;
+  if (m.fit.is_object() && m.fit.contains("valve_lag") && m.fit["valve_lag"].contains("lag_s") &&
+      m.fit["valve_lag"]["lag_s"].is_number()) {
+    const double lag_s = m.fit["valve_lag"]["lag_s"].get<double>();
+    if (lag_s >= 0.0 && lag_s <= 0.1) options.valve_lag_s = lag_s;
+  }
   {
     py::gil_scoped_release release;
-    trace = identify::SimulatePressures(m, log, identify::IdentifyOptions{});
+    trace = identify::SimulatePressures(m, log, options);
   }
   py::dict out;
   out["t_s"] = Array(trace.t_s);
@@ -126,7 +133,7 @@ pneumo.model/1 where no data reach (the CLI writes nothing and prints no JSON) r
 RuntimeError, the reason on stderr.)");
   m.def("simulate_pressures", &SimulatePressures, py::arg("model"), py::arg("log"),
         R"(The pressure equations of a model driven by a log's u, y and v (what identify's plots
-show): dict of NumPy arrays t_s, p_P_Pa, p_N_Pa (measured), p_P_model_Pa, p_N_model_Pa.)");
+show, u through the model's fit.valve_lag when it has one): dict of NumPy arrays t_s, p_P_Pa, p_N_Pa (measured), p_P_model_Pa, p_N_model_Pa.)");
 }
 
 }  // namespace pneumo::python

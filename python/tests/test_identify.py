@@ -150,11 +150,26 @@ class Identify(unittest.TestCase):
         with self.assertRaises(ValueError):
             pneumo.identify(LOGS, initial=data("nominal_model.json"), valve_lag_ms=-1.0)
 
-    def test_valve_lag_reaches_the_fit(self):
-        r = pneumo.identify(LOGS[:1], initial=data("nominal_model.json"), valve_lag_ms=2.0)
+    def test_valve_lag_reaches_the_fit_and_simulate_pressures(self):
+        with scratch() as tmp:
+            out = os.path.join(tmp, "model.json")
+            r = pneumo.identify(LOGS[:1], initial=data("nominal_model.json"), valve_lag_ms=2.0,
+                                flows=[data("flow_bench_P.csv"), data("flow_bench_N.csv")],
+                                output=out)
+            with open(out) as f:
+                model = json.load(f)
         self.assertEqual(r["status"], "converged")
         self.assertEqual(r["fit"]["valve_lag"]["lag_s"], 0.002)
         self.assertFalse(r["fit"]["valve_lag"]["estimated"])
+        # simulate_pressures puts u through the model's 2 ms lag, as the fit did: its traces
+        # reproduce the reported fit, and the same model without the lag gives other traces.
+        trace = pneumo.simulate_pressures(model, pneumo.read_log(LOGS[0]))
+        p, q = trace["p_P_Pa"], trace["p_P_model_Pa"]
+        fit = 100 * (1 - np.linalg.norm(p - q) / np.linalg.norm(p - p.mean()))
+        self.assertAlmostEqual(fit, r["fit"]["logs"][0]["p_P_fit_percent"], delta=1e-6)
+        del model["fit"]["valve_lag"]
+        lag_free = pneumo.simulate_pressures(model, pneumo.read_log(LOGS[0]))
+        self.assertGreater(np.max(np.abs(lag_free["p_P_model_Pa"] - q)), 100.0)
 
 
 if __name__ == "__main__":

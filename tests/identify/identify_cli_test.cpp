@@ -226,6 +226,22 @@ TEST(IdentifyCommand, ValveLagIsRecordedAndABadOneIsRefusedBeforeWriting) {
     EXPECT_THAT(b.out, HasSubstr("'" + bad + "' is neither a lag in [0, 100] ms nor auto")) << bad;
     EXPECT_FALSE(std::filesystem::exists(dir / "bad_model.json")) << bad;
   }
+  // auto on the 17 kg log of the virtual rig, whose spool lag is 2 ms (data/rig_default.json):
+  // the estimate within 1 ms of it, every candidate scored, and provenance saying it was asked.
+  const Output a = RunCommand(kPneumo + " identify " + log + initial + " --flow " + kData +
+                              "/flow_bench_P.csv " + kData + "/flow_bench_N.csv" +
+                              " --valve-lag-ms auto -o " + (dir / "auto.json").string());
+  ASSERT_EQ(a.exit_code, 0) << a.out;
+  EXPECT_THAT(a.out, HasSubstr("ms, estimated (the logs' simulated-pressure fit by lag: 0 ms "));
+  const pneumo::model::Model e = pneumo::model::ReadModel((dir / "auto.json").string());
+  const auto& lag = e.fit.at("valve_lag");
+  EXPECT_TRUE(lag.at("estimated").get<bool>());
+  EXPECT_NEAR(lag.at("lag_s").get<double>(), 0.002, 0.001);
+  EXPECT_GE(lag.at("scores").size(), 8u);  // 0..6 ms, then the best one's neighbours
+  EXPECT_TRUE(e.provenance.at("options").at("estimate_valve_lag").get<bool>());
+  EXPECT_EQ(e.provenance.at("options").at("valve_lag_s").get<double>(),
+            lag.at("lag_s").get<double>());
+
   const Output p = RunCommand(kPneumo + " pipeline " + log + initial + " --valve-lag-ms 2x -o " +
                               (dir / "pipeline").string());
   EXPECT_EQ(p.exit_code, 2) << p.out;

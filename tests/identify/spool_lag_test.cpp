@@ -34,7 +34,7 @@ TEST(SpoolLog, IntervalMeansOfTheFirstOrderStepResponse) {
   for (int k = 0; k + 1 < 12; ++k) EXPECT_NEAR(spool->u_V[k], mean_x(k), 1e-9) << "interval " << k;
   EXPECT_EQ(spool->u_V[11], 2.0);  // the last sample keeps its u
   EXPECT_EQ(spool->t_s, log.t_s);
-  // Hand values: the step's first interval averages 2 - 3 (lag / h) (1 - e^-2) = 0.70302 V.
+  // Hand values: the step's first interval averages 2 - 3 (lag / h) (1 - e^-2) = 0.70300 V.
   EXPECT_NEAR(spool->u_V[5], 2.0 - 1.5 * (1.0 - std::exp(-2.0)), 1e-12);
 }
 

@@ -103,7 +103,7 @@ struct IdentifyOptions {
   // (u itself). A 2 ms lag ignored biases the near-null flow by ~0.05 g/s on the virtual rig,
   // enough to move a held pressure by bars (README, held-out fidelity).
   double valve_lag_s{0.0};
-  // Estimate valve_lag_s from the logs instead: a fit at each candidate lag in 0-6 ms, and the
+  // Estimate valve_lag_s from the logs instead: a fit at each candidate lag in 0-6.5 ms, and the
   // one whose fit simulates the logs' pressures best (about ten fits' time; identify.cpp).
   bool estimate_valve_lag{false};
   // Segment residuals differentiated by Ceres' autodiff (jets through eq. 1-4 and the RK4 steps)
