@@ -467,8 +467,9 @@ namespace {
 // best one's +-0.5 ms (no covariance, no coverage, dead volumes `auto` fixed), scored by the
 // logs' simulated-pressure fit (mean % of both chambers, the pressure equations driven by the
 // lagged u and the logs' y, v). When no candidate fits, nothing is estimated: the lag-free fit
-// and its failure are the result. On four virtual rigs it lands within 1 ms of the rig's lag (tests/identify_heldout);
-// a score from the equation-error fits alone did not (it ran to the range's end on two rigs).
+// and its failure are the result. On four virtual rigs it lands within 1 ms of the rig's lag
+// (tests/identify_heldout); a score from the equation-error fits alone did not (it ran to the
+// range's end on two rigs).
 IdentifyResult IdentifyEstimatingLag(const std::vector<NamedLog>& logs,
                                      const model::Model& initial,
                                      const std::vector<NamedFlow>& flows,
@@ -503,8 +504,8 @@ IdentifyResult IdentifyEstimatingLag(const std::vector<NamedLog>& logs,
   IdentifyOptions final_options = options;
   final_options.estimate_valve_lag = false;
   final_options.valve_lag_s = best_lag;
-  if (!(best > -1e299)) return Identify(logs, initial, flows, final_options, validation_logs);
   IdentifyResult r = Identify(logs, initial, flows, final_options, validation_logs);
+  if (!(best > -1e299)) return r;  // no candidate fitted: nothing was estimated
   r.valve_lag_estimated = true;
   r.valve_lag_scores.clear();
   for (const auto& [lag_s, s] : scores)
