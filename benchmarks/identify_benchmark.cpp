@@ -1,7 +1,7 @@
 // pneumo identify on one 60 s virtual-rig log at 4 ms (15 000 samples) with the flow bench of
 // both valves: equation error, degree selection, the multiple-shooting output-error fit,
 // covariance and fit figures. Target (issue 3): under 2 s wall on the CI machine (measured
-// 1.2 s on two threads of the 2-core machine).
+// 0.67 s on two threads of the 2-core machine).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -52,7 +52,7 @@ BENCHMARK(BM_IdentifySixtySecondLog)
 
 // Issue 12's case: a 32/20 mm cylinder of 0.5 m stroke at 7 bar, two 60 s logs (P control and
 // PRBS dither, 17 and 27 kg) and the flow bench of valve P only, flow degree chosen by
-// cross-validation. Target: under 2 s on 2 cores (8.4 s of solver time when filed).
+// cross-validation. Target: under 2 s on 2 cores (8.4 s of solver time when filed; 1.72 s).
 void BM_IdentifyTwoLogsOneBenchedValve(benchmark::State& state) {
   rig::RigParams params = rig::DefaultRigParams();
   params.geometry.area_P_m2 = M_PI * 0.016 * 0.016;

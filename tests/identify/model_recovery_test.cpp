@@ -106,6 +106,7 @@ TEST(IdentifyModelData, CeresCovarianceAndTheReducedInformationAgree) {
   const std::vector<NamedLog> logs = {{"noisy", test::ModelLog(truth, 2.0, 32.0, false, 3), ""}};
   IdentifyOptions options;
   options.flow_degree = 3;
+  options.ceres_covariance = true;
   const IdentifyResult ceres_cov = Identify(logs, test::PaperModel(), {}, options);
   options.ceres_covariance = false;
   const IdentifyResult reduced = Identify(logs, test::PaperModel(), {}, options);

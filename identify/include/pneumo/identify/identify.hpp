@@ -113,9 +113,10 @@ struct IdentifyOptions {
   double function_tolerance{1e-7};  // Ceres: stop when |d cost| / cost falls below this
   int num_threads{2};
   bool compute_covariance{true};
-  // Standard deviations by ceres::Covariance (sparse QR); false: the reduced information of the
-  // shared parameters inverted directly, the same matrix (tested) and cheaper.
-  bool ceres_covariance{true};
+  // Standard deviations from the reduced information of the shared parameters (segment states
+  // eliminated) inverted directly; true: by ceres::Covariance (sparse QR of the whole Jacobian),
+  // the same matrix (tested) at about 1 s more on issue 12's benchmark case.
+  bool ceres_covariance{false};
   double prediction_horizon_s{0.2};
   double correlation_threshold{0.95};
   std::size_t max_correlations{20};
