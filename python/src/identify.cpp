@@ -38,7 +38,13 @@ py::dict Identify(const py::list& log_args, const py::object& initial_arg, const
                   const py::object& operating_gains, bool no_coverage, const py::object& output,
                   const py::object& box_out, const py::object& plot,
                   const py::object& valve_lag_ms) {
-  // The CLI's option checks (identify_command.cpp, AddIdentifyCommand).
+  // The CLI's option checks (identify_command.cpp, AddIdentifyCommand). A bool is an int to
+  // Python: refused, or True would be a 1 ms lag.
+  if (py::isinstance<py::bool_>(valve_lag_ms) ||
+      !(py::isinstance<py::str>(valve_lag_ms) || py::isinstance<py::int_>(valve_lag_ms) ||
+        py::isinstance<py::float_>(valve_lag_ms)))
+    throw py::type_error("valve_lag_ms: a lag in ms or 'auto', found " +
+                         py::repr(valve_lag_ms).cast<std::string>());
   std::string lag = py::isinstance<py::str>(valve_lag_ms)
                         ? valve_lag_ms.cast<std::string>()
                         : std::to_string(valve_lag_ms.cast<double>());

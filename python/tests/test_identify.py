@@ -149,6 +149,9 @@ class Identify(unittest.TestCase):
             pneumo.identify(LOGS, initial=data("nominal_model.json"), valve_lag_ms="soon")
         with self.assertRaises(ValueError):
             pneumo.identify(LOGS, initial=data("nominal_model.json"), valve_lag_ms=-1.0)
+        for not_a_lag in (True, [2.0], None):
+            with self.assertRaises(TypeError):
+                pneumo.identify(LOGS, initial=data("nominal_model.json"), valve_lag_ms=not_a_lag)
 
     def test_valve_lag_reaches_the_fit_and_simulate_pressures(self):
         with scratch() as tmp:

@@ -161,6 +161,13 @@ TEST(TrackingExperiment, ChirpTailFollowsTheLinearChirpAboutWhereTheMovesEnd) {
   EXPECT_EQ(MetadataValue(log.metadata, "chirp_Hz"), "0.2-3");
   options.chirp_s = 8.0;
   EXPECT_THROW(RecordTrackingExperiment(DefaultRigParams(), options), std::exception);
+  // A chirp that would swing past an end of the stroke (|y| < stroke / 2) is refused.
+  const double half_stroke = 0.5 * DefaultRigParams().geometry.stroke_m;
+  options.chirp_s = 4.0;
+  options.chirp_amplitude_m = half_stroke - std::abs(centre) + 1e-3;
+  EXPECT_THROW(RecordTrackingExperiment(DefaultRigParams(), options), std::invalid_argument);
+  options.chirp_amplitude_m = half_stroke - std::abs(centre) - 1e-3;
+  EXPECT_NO_THROW(RecordTrackingExperiment(DefaultRigParams(), options));
 }
 
 TEST(FlowBench, RecordsTheStaticCharacteristicWithPositiveFlowIntoTheChamber) {
