@@ -31,7 +31,7 @@ struct PipelineArgs {
   std::string domain{"tube"}, plant{"model"}, mass_range;
   // identify's --dead-volumes and --valve-lag-ms (its defaults)
   std::string dead_volumes{IdentifyArgs{}.dead_volumes}, valve_lag_ms{IdentifyArgs{}.valve_lag_ms};
-  std::size_t runs{1000}, budget{60000}, noise_draws{1};
+  std::size_t runs{1000}, budget{60000}, noise_draws{1}, noise_joins{TuneArgs{}.noise_joins};
   std::uint64_t seed{1};
   std::optional<int> threads;  // unset: each step's own default
   bool json{false};
@@ -201,6 +201,7 @@ int RunPipeline(const PipelineArgs& a) {
   if (certified) tu.start_path = certified_path;
   tu.budget = a.budget;
   tu.noise_draws = a.noise_draws;
+  tu.noise_joins = a.noise_joins;
   tu.runs = a.runs;
   tu.seed = a.seed;
   tu.threads = a.threads.value_or(0);
@@ -299,6 +300,8 @@ Command AddPipelineCommand(CLI::App* app) {
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))->capture_default_str();
   cmd->add_option("--noise-draws", a->noise_draws, "sensor seeds per plant of tune's scenario set")
       ->check(CLI::Range(std::size_t{1}, std::size_t{64}))->capture_default_str();
+  cmd->add_option("--noise-joins", a->noise_joins, "tune's --noise-joins")
+      ->check(NotNegative())->check(CLI::Range(std::size_t{0}, std::size_t{1000}))->capture_default_str();
   cmd->add_option("--dead-volumes", a->dead_volumes, "identify's --dead-volumes")
       ->check(CLI::IsMember({"fixed", "auto", "free"}))->capture_default_str();
   cmd->add_option("--valve-lag-ms", a->valve_lag_ms,

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pneumo/identify/identify.hpp"
+#include "pneumo/tune/tune.hpp"
 #include "pneumo/validate/junit.hpp"
 
 namespace pneumo::apps {
@@ -108,6 +109,7 @@ struct TuneArgs {
   std::string plant{"model"}, domain{"tube"}, mass_range;
   std::size_t budget{60000};
   std::size_t noise_draws{1};         // sensor seeds per plant of the scenario set
+  std::size_t noise_joins{tune::TuneOptions{}.noise_joins};  // breaking noise draws that join, per round
   std::size_t runs{1000};             // random runs of the final validation
   std::uint64_t seed{1};
   int threads{0};

@@ -64,6 +64,7 @@ nlohmann::json RoundsJson(const tune::TuneResult& r) {
                       {"falsifier_factors", validate::FactorsJson(k.falsifier_point)},
                       {"added", k.added}, {"simulations", k.simulations},
                       {"noise_replicates", {{"runs", k.replicates}, {"breaking", k.replicates_breaking},
+                                            {"added", k.replicates_added},
                                             {"worst_objective", k.replicate_score}}}});
   return rounds;
 }
@@ -82,6 +83,7 @@ std::string TuneCommandLine(const TuneArgs& a) {
   flag("--rig", a.rig_path);
   c += " --plant " + a.plant + " --domain " + a.domain + " --budget " + std::to_string(a.budget) +
        " --noise-draws " + std::to_string(a.noise_draws) +
+       " --noise-joins " + std::to_string(a.noise_joins) +
        " --runs " + std::to_string(a.runs) + " --seed " + std::to_string(a.seed);
   char numbers[80];
   std::snprintf(numbers, sizeof numbers, " --sample-time %.9g --u-max %.9g", a.sample_time_s, a.u_max_V);
@@ -126,6 +128,7 @@ int RunTune(const TuneArgs& a) {
   o.threads = threads;
   o.budget = a.budget;
   o.noise_draws_per_plant = a.noise_draws;
+  o.noise_joins = a.noise_joins;
   if (start) {
     start->sample_time_s = a.sample_time_s;
     start->u_max_V = a.u_max_V;
@@ -276,6 +279,9 @@ Command AddTuneCommand(CLI::App* app) {
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000000}))->capture_default_str();
   cmd->add_option("--noise-draws", a->noise_draws, "sensor seeds per plant of the scenario set (1: one draw per plant)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{64}))->capture_default_str();
+  cmd->add_option("--noise-joins", a->noise_joins,
+                  "per round, the worst sensor-noise draws that break the spec join the scenario set (0: measured only)")
+      ->check(NotNegative())->check(CLI::Range(std::size_t{0}, std::size_t{1000}))->capture_default_str();
   cmd->add_option("--runs", a->runs, "random runs of the final validation (plus nominal and corners)")->check(NotNegative())
       ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}))->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of the scenarios, the falsifier and the validation")->check(NotNegative())->capture_default_str();

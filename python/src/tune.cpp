@@ -19,13 +19,14 @@ namespace {
 
 py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::object& trajectory,
               const py::object& spec, const std::string& plant, const py::object& rig,
-              const std::string& mass_range, const py::object& start, std::size_t budget, std::size_t noise_draws, std::size_t runs,
+              const std::string& mass_range, const py::object& start, std::size_t budget, std::size_t noise_draws, std::size_t noise_joins, std::size_t runs,
               std::uint64_t seed, int threads, const std::string& domain, double sample_time_s,
               double u_max_V, const py::object& output) {
   if (plant != "model" && plant != "rig") throw py::value_error("plant must be 'model' or 'rig'");
   if (domain != "paper" && domain != "tube") throw py::value_error("domain must be 'paper' or 'tube'");
   CheckRange("budget", static_cast<double>(budget), 1, 1e8);
   CheckRange("noise_draws", static_cast<double>(noise_draws), 1, 64);
+  CheckRange("noise_joins", static_cast<double>(noise_joins), 0, 1000);
   CheckRange("runs", static_cast<double>(runs), 1, 1e7);
   CheckRange("threads", threads, 0, 256);
   CheckRange("sample_time_s", sample_time_s, 1e-4, 0.1);
@@ -44,6 +45,7 @@ py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::
   a.mass_range = mass_range;
   a.budget = budget;
   a.noise_draws = noise_draws;
+  a.noise_joins = noise_joins;
   a.runs = runs;
   a.seed = seed;
   a.threads = threads;
@@ -66,7 +68,8 @@ void RegisterTune(py::module_& m) {
         py::arg("trajectory") = py::none(), py::arg("spec") = py::none(),
         py::arg("plant") = d.plant, py::arg("rig") = py::none(),
         py::arg("mass_range") = d.mass_range, py::arg("start") = py::none(),
-        py::arg("budget") = d.budget, py::arg("noise_draws") = d.noise_draws, py::arg("runs") = d.runs, py::arg("seed") = d.seed,
+        py::arg("budget") = d.budget, py::arg("noise_draws") = d.noise_draws,
+        py::arg("noise_joins") = d.noise_joins, py::arg("runs") = d.runs, py::arg("seed") = d.seed,
         py::arg("threads") = d.threads, py::arg("domain") = d.domain,
         py::arg("sample_time_s") = d.sample_time_s, py::arg("u_max_V") = d.u_max_V,
         py::arg("output") = py::none(),

@@ -29,6 +29,11 @@ class Tune(unittest.TestCase):
         for key in ("alpha_m", "alpha_M", "lambda_per_s"):
             self.assertEqual(controller[key], self.r["controller"][key])
         self.assertTrue(self.r["gains"]["tuning"]["command"].startswith("pneumo tune "))
+        self.assertIn(" --noise-joins 0 ", self.r["gains"]["tuning"]["command"])  # the default
+
+    def test_noise_joins_is_checked_before_any_work(self):
+        with self.assertRaises(ValueError):
+            pneumo.tune(data("identified_model.json"), box=data("identified_box.json"), noise_joins=5000)
 
     def test_stays_within_its_budget(self):
         tuning = self.r["tuning"]

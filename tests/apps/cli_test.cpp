@@ -132,6 +132,10 @@ TEST(Cli, NonFiniteAndNegativeValuesAreRefusedNamingTheFlag) {
        "--sample-time: must be a finite number"},
       {" tune " + kData + "/identified_model.json --box " + kData + "/identified_box.json --budget -5 -o x.json",
        "--budget: must not be negative"},
+      {" tune " + kData + "/identified_model.json --box " + kData + "/identified_box.json --noise-joins -1 -o x.json",
+       "--noise-joins: must not be negative"},
+      {" pipeline " + kData + "/logs/tracking_17kg.csv --initial " + kData + "/nominal_model.json --noise-joins -4 -o x",
+       "--noise-joins: must not be negative"},
   };
   for (const auto& [args, message] : cases) {
     const Output r = RunCommand(kPneumo + args);

@@ -129,7 +129,7 @@ TEST(TuneFalsify, FindsWhatTheSetDoesNotKnowAndOnlyThat) {
 }
 
 // Noise replicates: every run of the set again under fresh sensor seeds, measured and counted;
-// nothing joins the set.
+// the worst noise_joins of those that break the spec join the set, as plant and draw.
 TEST(TuneFalsify, NoiseReplicatesAreTheSetsPlantsUnderFreshNoise) {
   const validate::Scenario base = ShortScenario();
   const model::ControllerSettings g{"twisting", 15.0, 60.0, 20.0, 0.004, 10.0};
@@ -158,13 +158,47 @@ TEST(TuneFalsify, NoiseReplicatesAreTheSetsPlantsUnderFreshNoise) {
   const double replicate_worst = measured.replicate_score * 100.0 * set_worst;
   ASSERT_GT(replicate_worst, set_worst);  // some fresh draw is worse than the set's own
 
-  // A limit between the set's worst and the replicates' worst: the set meets it, a draw breaks
-  // it; it is counted, and nothing joins.
-  o.spec.rules[0].max = 0.5 * (set_worst + replicate_worst);
-  const Falsified kept = Falsify(base, g, set, set_worst / *o.spec.rules[0].max, o, 0, 1000);
+  EXPECT_EQ(measured.replicates_added, 0u);
+
+  // A limit just under the replicates' worst: the set meets it, a draw breaks it. With
+  // noise_joins 0 it is counted and nothing joins.
+  const double limit = set_worst + 0.9 * (replicate_worst - set_worst);
+  o.spec.rules[0].max = limit;
+  o.noise_joins = 0;
+  const Falsified kept = Falsify(base, g, set, set_worst / limit, o, 0, 1000);
   EXPECT_GE(kept.replicates_breaking, 1u);
   EXPECT_LE(kept.replicates_breaking, kept.replicates);
   EXPECT_TRUE(kept.added.empty());
+
+  // With noise_joins, the breaking draws join, at most that many, worst first: each rerun here
+  // under its own seed breaks the limit, and is one of the set's plants under a seed the set
+  // does not hold.
+  o.spec.rules[0].max = set_worst + 0.3 * (replicate_worst - set_worst);
+  o.noise_joins = 0;
+  const std::size_t breaking = Falsify(base, g, set, set_worst / *o.spec.rules[0].max, o, 0, 1000).replicates_breaking;
+  ASSERT_GE(breaking, 2u);
+  o.noise_joins = breaking - 1;
+  const Falsified joined = Falsify(base, g, set, set_worst / *o.spec.rules[0].max, o, 0, 1000);
+  EXPECT_EQ(joined.replicates_breaking, breaking);
+  EXPECT_EQ(joined.replicates_added, breaking - 1);
+  ASSERT_EQ(joined.added.size(), breaking - 1);  // no batch, and the search finds nothing new here
+  double previous = INFINITY;
+  for (const validate::Sample& a : joined.added) {
+    const double e = error(a);
+    EXPECT_GT(e, *o.spec.rules[0].max);
+    EXPECT_LE(e, previous);
+    previous = e;
+    bool plant_of_the_set = false, seed_of_the_set = false;
+    for (const auto& p : set) {
+      const model::Perturbation &x = p.perturbation, &y = a.perturbation;
+      plant_of_the_set |= x.mass == y.mass && x.viscous == y.viscous &&
+                          x.dry_friction == y.dry_friction && x.phi_P == y.phi_P &&
+                          x.phi_N == y.phi_N && x.psi_P == y.psi_P && x.psi_N == y.psi_N;
+      seed_of_the_set |= p.sensor_seed == a.sensor_seed;
+    }
+    EXPECT_TRUE(plant_of_the_set);
+    EXPECT_FALSE(seed_of_the_set);
+  }
 }
 
 // Each plant under its own seed, then under fresh ones, draw-major.

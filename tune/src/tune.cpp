@@ -169,7 +169,8 @@ Falsified Falsify(const validate::Scenario& base, const model::ControllerSetting
     out.replicate_score = std::max(out.replicate_score, e);
   }
   runs.insert(runs.end(), batch_runs.begin(), batch_runs.end());
-  // Measured only: the search starting from a replicate would bring its noise draw in.
+  // The search starts from the set's and the batch's runs only: from a replicate it would search
+  // that draw's plant neighbourhood under one fixed noise, which the joins below already cover.
   out.simulations = set.size() + batch_runs.size() + replica_runs.size();
   if (runs.empty()) return out;
   validate::FalsifyOptions fo;
@@ -196,6 +197,16 @@ Falsified Falsify(const validate::Scenario& base, const model::ControllerSetting
     s.perturbation = w.worst;
     s.sensor_seed = w.sensor_seed;
     out.added.push_back(s);
+  }
+  // The noise replicates that break the spec beyond the set's J, worst first (plant and draw).
+  std::vector<std::pair<double, std::size_t>> breaking;
+  for (std::size_t i = 0; i < replica_runs.size(); ++i)
+    if (const double e = score(replica_runs[i].result); joins(e)) breaking.emplace_back(e, i);
+  std::stable_sort(breaking.begin(), breaking.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t k = 0; k < breaking.size() && k < options.noise_joins; ++k) {
+    out.added.push_back(replica_runs[breaking[k].second].sample);
+    ++out.replicates_added;
   }
   out.score = std::max(w.score, batch_score);
   out.point = w.score >= batch_score ? w.worst : batch_runs[worst_batch].sample.perturbation;
@@ -297,19 +308,28 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
     const std::vector<validate::Sample>& found = f.added;
     r.added = !found.empty();
     r.simulations = search.simulations - before;
+    const bool plant_added = f.added.size() > f.replicates_added;
     Say(options, "round %zu: falsifier, %zu fresh plants and %zu searched over the whole box: worst J = %.4g%s",
         round_index + 1, f.batch, f.searched, r.falsifier_score,
-        r.added ? " (breaks the spec: added to the scenarios)" : " (no violation beyond the set's)");
-    if (f.replicates > 0)
+        plant_added ? " (breaks the spec: added to the scenarios)" : " (no violation beyond the set's)");
+    if (f.replicates > 0) {
+      char joined[48] = "measured, not added";
+      if (options.noise_joins > 0) std::snprintf(joined, sizeof joined, "%zu worst added", f.replicates_added);
       Say(options, "round %zu: the set under %zu fresh sensor seeds per run: worst J = %.4g, %zu of "
-          "%zu runs break the spec (measured, not added)", round_index + 1, options.noise_draws,
-          f.replicate_score, f.replicates_breaking, f.replicates);
+          "%zu runs break the spec (%s)", round_index + 1, options.noise_draws, f.replicate_score,
+          f.replicates_breaking, f.replicates, joined);
+    }
     r.replicate_score = f.replicate_score;
     r.replicates = f.replicates;
     r.replicates_breaking = f.replicates_breaking;
+    r.replicates_added = f.replicates_added;
     out.rounds.push_back(r);
     if (!r.added) {
-      out.stop_reason = "the falsifier found no point of the box worse than the scenario set and the spec";
+      out.stop_reason = options.noise_joins > 0
+                            ? "the falsifier found no point of the box, and no noise draw, worse "
+                              "than the scenario set and the spec"
+                            : "the falsifier found no point of the box worse than the scenario set "
+                              "and the spec";
       break;
     }
     // A found plant joins under its own draw and fresh ones, as every plant of the set.

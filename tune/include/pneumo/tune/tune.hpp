@@ -17,8 +17,9 @@
 // (excess > 1) and the set (excess > J), and the search goes on. Tuning stops when the falsifier finds no such point within its budget, after
 // max_rounds, or when the simulation budget is spent. Each falsifier round also reruns every run
 // of S under fresh sensor seeds and reports how many break the spec: J is over S's own draws, and
-// where a stuck carriage rests follows the noise. noise_draws_per_plant > 1 puts each plant in S
-// under that many seeds.
+// where a stuck carriage rests follows the noise. With noise_joins, the worst of those draws join
+// S as well, so that the search meets the noise the validation will. noise_draws_per_plant
+// > 1 puts each plant in S under that many seeds.
 #pragma once
 
 #include <cstddef>
@@ -60,9 +61,12 @@ struct TuneOptions {
   std::size_t falsify_batch{256};      // fresh Latin-hypercube plants of each falsifier round
   std::size_t falsify_budget{600};     // simulations of each falsifier round's NLopt search
   // Each falsifier round also reruns every run of the set under noise_draws fresh sensor seeds
-  // (0: none): how often the spec breaks on other noise than the set's. Measured and reported,
-  // not added.
+  // (0: none): how often the spec breaks on other noise than the set's. The worst noise_joins of
+  // those that break the spec and are worse than the set's J join the set (plant and draw), as
+  // the falsifier's plants do: cutting planes in the noise too. 0 (the default for now: README,
+  // tune): measured only.
   std::size_t noise_draws{4};
+  std::size_t noise_joins{0};
   std::size_t max_rounds{4};
   // Evaluated first; the incumbent (where a local search may start) when inside the bounds.
   std::optional<model::ControllerSettings> start;
@@ -88,6 +92,7 @@ struct Round {
   model::Perturbation falsifier_point;
   bool added{};                     // the point joined the set
   std::size_t replicates{}, replicates_breaking{};  // the falsifier's noise replicates
+  std::size_t replicates_added{};                   // of those, joined the set
   double replicate_score{};
   std::size_t simulations{};        // of this round (search and falsifier)
 };
@@ -122,13 +127,15 @@ Evaluation Evaluate(const validate::Scenario& base, const model::ControllerSetti
 
 // One falsifier round for `gains` against `set` (whose J is `set_objective`): the fresh batch and
 // the NLopt search, within `budget` simulations (the search gets at least one). `added` holds
-// the plants that join the set, in order: the batch's worst, then the search's point.
+// the plants that join the set, in order: the batch's worst, the search's point, then the worst
+// breaking noise replicates (at most options.noise_joins, worst first).
 struct Falsified {
   std::vector<validate::Sample> added;
   double score{};               // the worst excess found over the whole box
   model::Perturbation point;    // where
   std::size_t batch{}, searched{}, simulations{};
   std::size_t replicates{}, replicates_breaking{};  // noise replicates run, and breaking the spec
+  std::size_t replicates_added{};                   // of those, in `added`
   double replicate_score{};                         // their worst excess
 };
 Falsified Falsify(const validate::Scenario& base, const model::ControllerSettings& gains,
