@@ -369,7 +369,11 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
   result.breakaway_ratio = detail::BreakawayRatio(result.model, prepared, masses);
   result.friction_rate = detail::DeriveFrictionRate(
       result.model, prepared, masses, result.breakaway_ratio * result.model.mechanics.dry_friction_N);
-  // Reported in fit.friction_rate, not yet the box's: see README (identify, the box).
+  // The box's friction rate from the data (fit.friction_rate); the default stays when the logs
+  // have too few sliding samples to tell.
+  if (result.friction_rate.samples > 0 && std::isfinite(result.friction_rate.rate_N_per_s) &&
+      result.friction_rate.rate_N_per_s >= 0.0)
+    result.box.dry_friction_rate_N_per_s = result.friction_rate.rate_N_per_s;
 
   // 5. Status.
   std::ostringstream msg;

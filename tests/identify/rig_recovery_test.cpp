@@ -165,6 +165,8 @@ void CheckRecovery(const RigCase& c, const char* tag) {
     EXPECT_GT(fr.samples, 0u);
     EXPECT_GE(fr.rate_N_per_s, q95);
     EXPECT_LE(fr.rate_N_per_s, 4.0 * max);
+    // And it is the box's, which synthesize's certificate bounds |dF_f/dt| by.
+    EXPECT_EQ(r.box.dry_friction_rate_N_per_s, fr.rate_N_per_s);
   }
 
   // Held out: against the rig's datasheet model (its true k, Coulomb and viscous friction,

@@ -120,6 +120,9 @@ Row Measure(const Config& c, bool with_holds, bool estimate_lag) {
   const NamedLog held_out =
       HoldsLog(c.params, c.held_out_mass_kg, c.amplitude_m, 0.5, 10.0, 41, "held_out");
   IdentifyOptions options;
+  // The table's configuration: the dead volumes fixed at the rig's own (the initial model's),
+  // said explicitly (the default, which --dead-volumes auto may replace).
+  options.dead_volumes = DeadVolumes::kFixed;
   options.estimate_valve_lag = estimate_lag;
   const IdentifyResult r = Identify(logs, test::PerturbedInitial(c.params),
                                     Benches(c.params, c.bench), options, {held_out});
