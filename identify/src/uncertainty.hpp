@@ -13,7 +13,8 @@ namespace pneumo::identify::detail {
 // larger of the logs-alone spread and 2 sd; phi, psi: 95th percentile of the flow residual
 // envelope (logs' smoothed equation error with the final model, and the bench data), psi relative
 // to |psi w| where |w| >= 0.2 u_max, phi relative to the peak |phi| where |w| < 0.05 u_max (phi
-// crosses zero); dry_friction_rate_N_per_s is not data-derived (the default is kept).
+// crosses zero); dry_friction_rate_N_per_s is left at the default here (Identify replaces it by
+// DeriveFrictionRate's when the logs slide enough).
 model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<PreparedLog>& logs,
                                 const std::vector<BenchData>& bench,
                                 const std::vector<double>& masses_kg,

@@ -27,8 +27,8 @@
 //     driven by the measured y and v (a cubic Hermite of y with slopes v). So the
 //     fit sees exactly the model's Coulomb law where it is defined and no friction guess near v=0.
 //  4. Statistics: an eigen-analysis of the Schur-reduced information of the shared parameters
-//     for poorly identifiable directions; their covariance by ceres::Covariance (or, option,
-//     that information inverted: the same matrix), scaled by the residual variance,
+//     for poorly identifiable directions; their covariance as that information inverted (or,
+//     option, by ceres::Covariance: the same matrix), scaled by the residual variance,
 //     per-log fit figures, a data-derived uncertainty box.
 #pragma once
 
@@ -115,7 +115,7 @@ struct IdentifyOptions {
   bool compute_covariance{true};
   // Standard deviations from the reduced information of the shared parameters (segment states
   // eliminated) inverted directly; true: by ceres::Covariance (sparse QR of the whole Jacobian),
-  // the same matrix (tested) at about 1 s more on issue 12's benchmark case.
+  // the same matrix (tested) at about 1.3 s more on issue 12's benchmark case.
   bool ceres_covariance{false};
   double prediction_horizon_s{0.2};
   double correlation_threshold{0.95};
@@ -190,8 +190,8 @@ struct IdentifyResult {
   double valve_lag_s{};
   bool valve_lag_estimated{false};
   std::vector<std::pair<double, double>> valve_lag_scores;  // (lag [s], fit [%])
-  // A data-derived bound on dry_friction_rate_N_per_s (reported in fit.friction_rate; the box
-  // keeps its default until tune passes on the data-derived box): a Stribeck curve F_c + dF exp(-(v/v_s)^2)
+  // The data-derived dry_friction_rate_N_per_s (the box's, and fit.friction_rate): a Stribeck
+  // curve F_c + dF exp(-(v/v_s)^2)
   // fitted to the sliding friction they show; the rate is its steepest slope dF sqrt(2/e) / v_s
   // times the 99 % |a| where it bends (dF: the fit's upper 2-sd end, at least the breakaway's
   // excess over F_c). samples 0: not derived.

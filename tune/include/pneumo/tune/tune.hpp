@@ -63,8 +63,9 @@ struct TuneOptions {
   // Each falsifier round also reruns every run of the set under noise_draws fresh sensor seeds
   // (0: none): how often the spec breaks on other noise than the set's. The worst noise_joins of
   // those that break the spec and are worse than the set's J join the set (plant and draw), as
-  // the falsifier's plants do: cutting planes in the noise too. 0 (the default for now: README,
-  // tune): measured only.
+  // the falsifier's plants do (with noise_draws_per_plant K > 1, each with K - 1 fresh draws of
+  // its plant): cutting planes in the noise too. 0 (the default for now: README, tune): measured
+  // only.
   std::size_t noise_draws{4};
   std::size_t noise_joins{0};
   std::size_t max_rounds{4};
@@ -90,7 +91,7 @@ struct Round {
   std::size_t scenarios{};          // size of that set
   double falsifier_score{};         // worst excess the falsifier found over the whole box
   model::Perturbation falsifier_point;
-  bool added{};                     // the point joined the set
+  bool added{};                     // a plant or a noise draw joined the set
   std::size_t replicates{}, replicates_breaking{};  // the falsifier's noise replicates
   std::size_t replicates_added{};                   // of those, joined the set
   double replicate_score{};
