@@ -163,8 +163,11 @@ Falsified Falsify(const validate::Scenario& base, const model::ControllerSetting
   const std::vector<validate::RunRecord> replica_runs = validate::RunSamples(current, replicas, mc).runs;
   out.batch = batch_runs.size();
   out.replicates = replica_runs.size();
+  std::vector<double> replica_scores;  // scored once: counted here, joined below
+  replica_scores.reserve(replica_runs.size());
   for (const validate::RunRecord& run : replica_runs) {
     const double e = score(run.result);
+    replica_scores.push_back(e);
     out.replicates_breaking += e > 1.0 ? 1 : 0;
     out.replicate_score = std::max(out.replicate_score, e);
   }
@@ -201,7 +204,7 @@ Falsified Falsify(const validate::Scenario& base, const model::ControllerSetting
   // The noise replicates that break the spec beyond the set's J, worst first (plant and draw).
   std::vector<std::pair<double, std::size_t>> breaking;
   for (std::size_t i = 0; i < replica_runs.size(); ++i)
-    if (const double e = score(replica_runs[i].result); joins(e)) breaking.emplace_back(e, i);
+    if (joins(replica_scores[i])) breaking.emplace_back(replica_scores[i], i);
   std::stable_sort(breaking.begin(), breaking.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
   for (std::size_t k = 0; k < breaking.size() && k < options.noise_joins; ++k) {
