@@ -117,6 +117,7 @@ int RunIdentify(const IdentifyArgs& args) {
                          : args.dead_volumes == "free"  ? identify::DeadVolumes::kFree
                          : args.dead_volumes == "fixed" ? identify::DeadVolumes::kFixed
                                                         : identify::DeadVolumes::kAuto;
+  options.phi_bound = args.phi_bound == "absolute" ? identify::PhiBound::kAbsolute : identify::PhiBound::kRelative;
   options.autodiff_segments = args.autodiff;
   options.flow_degree = args.flow_degree;
   options.valve_prior_rel = args.valve_prior_rel;
@@ -241,6 +242,11 @@ Command AddIdentifyCommand(CLI::App* app) {
       "fixed: at the initial model's values; auto: estimated when the data determine them "
       "(relative sd < 10 %), else fixed, saying why; free: estimated")
       ->check(CLI::IsMember({"auto", "free", "fixed"}))
+      ->capture_default_str();
+  cmd->add_option("--phi-bound", args->phi_bound,
+                  "the box's leakage bound: relative (phi_rel, against the peak |phi|) or absolute "
+                  "(phi_abs_kg_per_s: the bench's leakage error, the logs' where no bench)")
+      ->check(CLI::IsMember({"relative", "absolute"}))
       ->capture_default_str();
   cmd->add_option("--valve-lag-ms", args->valve_lag_ms,
                   "first-order lag of the valves' spools [ms] that u goes through before the "

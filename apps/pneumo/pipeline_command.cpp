@@ -31,6 +31,7 @@ struct PipelineArgs {
   std::string domain{"tube"}, plant{"model"}, mass_range;
   // identify's --dead-volumes and --valve-lag-ms (its defaults)
   std::string dead_volumes{IdentifyArgs{}.dead_volumes}, valve_lag_ms{IdentifyArgs{}.valve_lag_ms};
+  std::string phi_bound{IdentifyArgs{}.phi_bound};  // identify's --phi-bound
   std::size_t runs{1000}, budget{60000}, noise_draws{1}, noise_joins{TuneArgs{}.noise_joins};
   std::uint64_t seed{1};
   std::optional<int> threads;  // unset: each step's own default
@@ -152,6 +153,7 @@ int RunPipeline(const PipelineArgs& a) {
   id.box_out = box_path;
   id.output = model_path;
   id.dead_volumes = a.dead_volumes;
+  id.phi_bound = a.phi_bound;
   id.valve_lag_ms = a.valve_lag_ms;
   if (a.threads) id.threads = *a.threads;
   if (const int rc = RunIdentify(id); rc != 0) {
@@ -304,6 +306,8 @@ Command AddPipelineCommand(CLI::App* app) {
       ->check(NotNegative())->check(CLI::Range(std::size_t{0}, std::size_t{1000}))->capture_default_str();
   cmd->add_option("--dead-volumes", a->dead_volumes, "identify's --dead-volumes")
       ->check(CLI::IsMember({"fixed", "auto", "free"}))->capture_default_str();
+  cmd->add_option("--phi-bound", a->phi_bound, "identify's --phi-bound")
+      ->check(CLI::IsMember({"relative", "absolute"}))->capture_default_str();
   cmd->add_option("--valve-lag-ms", a->valve_lag_ms,
                   "identify's --valve-lag-ms: the valves' spool lag [ms], or auto")->capture_default_str();
   cmd->add_option("--seed", a->seed, "Monte Carlo seed")->check(NotNegative());

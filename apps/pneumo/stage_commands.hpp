@@ -22,6 +22,7 @@ struct IdentifyArgs {
   std::vector<std::string> validate_on;
   bool free_dead_volumes{false};  // shorthand for dead_volumes "free"
   std::string dead_volumes{"fixed"};
+  std::string phi_bound{"relative"};  // --phi-bound: the box's leakage bound, relative or absolute
   double valve_prior_rel{identify::IdentifyOptions{}.valve_prior_rel};  // --valve-prior
   std::string valve_lag_ms{"0"};  // --valve-lag-ms: a number of ms, or "auto"
   bool autodiff{false};

@@ -49,8 +49,10 @@ nlohmann::json ProofJson(const tune::Proof& proof, const model::Model& nominal,
   c["details"]["assumptions_in_words"] =
       "Convergence is proven for the continuous-time law on the model of eq. 1-4 with the "
       "sliding dynamics of eq. 14, over the domain's boxes only, for a dry friction whose rate "
-      "|dF_f/dt| is bounded by box_fraction x dry_friction_rate_N_per_s (an assumption of the "
-      "box, not a measurement). It says nothing of the sampled plant (4 ms zero-order hold), "
+      "|dF_f/dt| is bounded by box_fraction x dry_friction_rate_N_per_s (the box's: identify "
+      "derives it from the friction the logs show, with the 99 % |a|, so a bound on nearly all "
+      "of the logged motion rather than a supremum; a hand-made box's is what its author "
+      "assumed). It says nothing of the sampled plant (4 ms zero-order hold), "
       "sticking friction, sensor noise or valve lag: that is what the validation block shows.";
   return c;
 }

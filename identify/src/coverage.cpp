@@ -6,9 +6,11 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <span>
 #include <sstream>
 #include <utility>
 
+#include "pneumo/model/actuator.hpp"
 #include "pneumo/model/law.hpp"
 #include "pneumo/model/model_plant.hpp"
 
@@ -240,8 +242,8 @@ Coverage AssessCoverage(const model::Model& m, const std::vector<OperatingPoint>
   return cov;
 }
 
-model::UncertaintyBox WidenForCoverage(const model::UncertaintyBox& box, Coverage* coverage,
-                                       const CoverageOptions& options) {
+model::UncertaintyBox WidenForCoverage(const model::UncertaintyBox& box, const model::Model& m,
+                                       Coverage* coverage, const CoverageOptions& options) {
   model::UncertaintyBox out = box;
   const model::UncertaintyBox prior;
   auto widen = [&](double covered, double prior_value) {
@@ -255,6 +257,7 @@ model::UncertaintyBox WidenForCoverage(const model::UncertaintyBox& box, Coverag
   const double priors[2] = {prior.phi_rel, prior.psi_rel};
   for (int k = 0; k < 2; ++k) {
     if (!flags[k][0] && !flags[k][1]) continue;
+    if (k == 0 && *fields[k] == 0.0) continue;  // phi's bound is absolute: widened below
     const double before = *fields[k];
     *fields[k] = widen(before, priors[k]);
     s << (s.tellp() > 0 ? "; " : "") << names[k] << " " << Number(before)
@@ -263,6 +266,24 @@ model::UncertaintyBox WidenForCoverage(const model::UncertaintyBox& box, Coverag
       << (flags[k][0] && flags[k][1] ? "P and N" : flags[k][0] ? "P" : "N") << ": max("
       << Number(options.widen_factor) << " x the envelope of the covered regions, the default "
       << "box's " << Number(priors[k]) << "), at most 0.95)";
+  }
+  // The leakage's absolute bound (--phi-bound absolute, where phi_rel is 0): near null the same
+  // rule, its prior the default box's relative bound on the largest |phi| (what "phi +-15 %"
+  // allows at worst).
+  if (box.phi_rel == 0.0 && (coverage->uncovered_near_null[0] || coverage->uncovered_near_null[1])) {
+    double peak = 0.0;
+    for (const auto* phi : {&m.flow.P.phi_kg_per_s, &m.flow.N.phi_kg_per_s})
+      for (int i = 0; i <= 60; ++i) {
+        const double p = m.exhaust_pressure_Pa + (m.supply_pressure_Pa - m.exhaust_pressure_Pa) * i / 60.0;
+        peak = std::max(peak, std::abs(model::EvaluatePolynomial(std::span<const double>(*phi), p)));
+      }
+    const double before = out.phi_abs_kg_per_s;
+    out.phi_abs_kg_per_s = std::max({before, options.widen_factor * before, prior.phi_rel * peak});
+    s << (s.tellp() > 0 ? "; " : "") << "phi_abs " << Number(1e3 * before) << " g/s"
+      << (out.phi_abs_kg_per_s > before ? " -> " + Number(1e3 * out.phi_abs_kg_per_s) + " g/s" : std::string(" kept"))
+      << " (uncovered near null: max(" << Number(options.widen_factor)
+      << " x the envelope of the covered regions, the default box's " << Number(prior.phi_rel)
+      << " x the peak |phi| " << Number(1e3 * peak) << " g/s))";
   }
   coverage->widening = s.str();
   return out;

@@ -190,7 +190,7 @@ void ApplyCoverage(IdentifyResult* r, const std::vector<PreparedLog>& prepared,
     r->coverage.operating = std::string("not assessed: ") + e.what();
     return;
   }
-  r->box = detail::WidenForCoverage(r->box, &r->coverage, o);
+  r->box = detail::WidenForCoverage(r->box, r->model, &r->coverage, o);
 }
 
 // One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
@@ -364,7 +364,7 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
   const std::size_t ib = names.size() - prepared.size() - 2;
   result.box = detail::DeriveBox(result.model, prepared, bench, masses, mass_std,
                                  result.parameters[ib].std_dev, result.parameters[ib + 1].std_dev,
-                                 ee, u_max);
+                                 ee, u_max, options.phi_bound == PhiBound::kAbsolute);
   ApplyCoverage(&result, prepared, bench, initial, options.coverage);
   result.breakaway_ratio = detail::BreakawayRatio(result.model, prepared, masses);
   result.friction_rate = detail::DeriveFrictionRate(
@@ -413,7 +413,7 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
       {"options",
        {{"flow_degree", options.flow_degree}, {"max_flow_degree", options.max_flow_degree},
         {"degree_tolerance", options.degree_tolerance}, {"cv_folds", options.cv_folds},
-        {"dead_volumes", ToString(options.dead_volumes)},
+        {"dead_volumes", ToString(options.dead_volumes)}, {"phi_bound", ToString(options.phi_bound)},
         {"autodiff_segments", options.autodiff_segments},
         {"segment_length_s", options.segment_length_s},
         {"integration_step_s", options.integration_step_s},
@@ -455,6 +455,10 @@ std::string Percent(double x) {
 }
 
 }  // namespace
+
+const char* ToString(PhiBound bound) {
+  return bound == PhiBound::kAbsolute ? "absolute" : "relative";
+}
 
 const char* ToString(DeadVolumes mode) {
   switch (mode) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "pneumo/model/actuator.hpp"
 #include "signals.hpp"
@@ -17,7 +18,8 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
                                 const std::vector<BenchData>& bench,
                                 const std::vector<double>& masses_kg,
                                 const std::vector<double>& mass_std_kg, double viscous_std,
-                                double dry_std, const EquationErrorResult& ee, double u_max_V) {
+                                double dry_std, const EquationErrorResult& ee, double u_max_V,
+                                bool phi_absolute) {
   model::UncertaintyBox box;
   const double M = m.mechanics.mass_kg;
   double mass_rel = 0.0;
@@ -61,8 +63,8 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
 
   const model::ActuatorParams<double> a = model::ParamsOf(m);
   const double krT = m.gas.polytropic_k * m.gas.r_J_per_kg_K * m.gas.temperature_K;
-  std::vector<double> phi_rel, psi_rel;
-  double phi_peak[2] = {0.0, 0.0};
+  std::vector<double> phi_abs[2], phi_rel, psi_rel;
+  double phi_peak[2] = {0.0, 0.0};  // for the relative bound: its error is taken against the peak
   for (int c = 0; c < 2; ++c) {
     const auto& f = c == 0 ? a.flow_P : a.flow_N;
     for (int i = 0; i <= 60; ++i) {
@@ -72,24 +74,39 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
     }
   }
   // A residual r of the flow at input w is charged to psi when |w| >= 0.2 u_max (relative to
-  // |psi w|), to phi when |w| < 0.05 u_max (relative to phi's peak over the pressure range,
-  // since phi crosses zero); in between it says nothing about either alone. Bench points are
+  // |psi w|), to phi when |w| < 0.05 u_max (in kg/s: phi crosses zero, so an error relative to
+  // phi itself means nothing near its root); in between it says nothing about either alone. Bench points are
   // static and nearly noise-free: their 95 % quantile is the envelope. A log's window carries
   // the noise of a pressure rate (`noise`, as large as phi itself): its model error is taken
   // as 2 x the RMS of r with the noise's variance removed, unbiased however small the error.
+  // phi's error depends on the pressure (a leakage curve of the wrong shape): its log envelope is
+  // taken per chamber and 1 bar band, and the bound is the largest band's, so that it holds at
+  // every pressure the logs visit rather than on average over them.
   struct Moments { double sum_sq{}, noise_sq{}; std::size_t n{}; };
-  Moments log_phi, log_psi;
-  auto add = [&](int c, double w_min, double w_max, double psi_w, double r, double noise,
-                 bool bench_point) {
+  constexpr std::size_t kBands = 101;  // 0 ... 100 bar (limits: pressures are at most 100 bar)
+  Moments log_psi, log_phi_rel;
+  std::vector<Moments> log_phi(2 * kBands);
+  auto add = [&](int c, double p_Pa, double w_min, double w_max, double psi_w, double r,
+                 double noise, bool bench_point) {
     double scale = 0.0;
     std::vector<double>* quantiles = nullptr;
     Moments* moments = nullptr;
     if (w_min * w_max > 0.0 && std::min(std::abs(w_min), std::abs(w_max)) >= 0.2 * u_max_V) {
       scale = psi_w, quantiles = &psi_rel, moments = &log_psi;
     } else if (std::max(std::abs(w_min), std::abs(w_max)) < 0.05 * u_max_V) {
-      scale = phi_peak[c], quantiles = &phi_rel, moments = &log_phi;
+      const auto band = static_cast<std::size_t>(std::clamp(p_Pa / 1e5, 0.0, kBands - 1.0));
+      scale = 1.0, quantiles = &phi_abs[c], moments = &log_phi[c * kBands + band];
     }
     if (scale <= 0.0 || !std::isfinite(r)) return;
+    if (quantiles != &psi_rel && phi_peak[c] > 0.0) {  // the relative bound's share of the same point
+      if (bench_point) {
+        phi_rel.push_back(std::abs(r) / phi_peak[c]);
+      } else {
+        log_phi_rel.sum_sq += (r / phi_peak[c]) * (r / phi_peak[c]);
+        log_phi_rel.noise_sq += (noise / phi_peak[c]) * (noise / phi_peak[c]);
+        ++log_phi_rel.n;
+      }
+    }
     if (bench_point) {
       quantiles->push_back(std::abs(r) / scale);
     } else {
@@ -108,7 +125,7 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
     const double rT = m.gas.r_J_per_kg_K * m.gas.temperature_K;
     for (std::size_t i0 = 0; i0 + kAverage < log.n; i0 += kAverage) {
       double qP = 0.0, qN = 0.0, mP = 0.0, mN = 0.0, sP = 0.0, sN = 0.0, T = 0.0, VPs = 0.0,
-             VNs = 0.0;
+             VNs = 0.0, pPs = 0.0, pNs = 0.0;
       double w_min = L.u_V[i0], w_max = L.u_V[i0];
       for (std::size_t i = i0; i < i0 + kAverage; ++i) {
         const double w = L.u_V[i];
@@ -120,7 +137,7 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
         const double VN = a.dead_volume_N_m3 + g.area_N_m2 * (0.5 * g.stroke_m - y);
         qP += VP * (L.p_P_Pa[i + 1] - L.p_P_Pa[i]) / h / krT + g.area_P_m2 * pP * v / rT;
         qN += VN * (L.p_N_Pa[i + 1] - L.p_N_Pa[i]) / h / krT - g.area_N_m2 * pN * v / rT;
-        T += h, VPs += VP, VNs += VN;
+        T += h, VPs += VP, VNs += VN, pPs += pP, pNs += pN;
         mP += model::MassFlow(a.flow_P, w, pP);
         mN += model::MassFlow(a.flow_N, -w, pN);
         sP += std::abs(model::FlowGain(a.flow_P, w, pP) * w);
@@ -128,24 +145,71 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
       }
       // The window's mean rate is nearly (p_end - p_start) / T: noise sqrt(2) sigma_p / T.
       const double rate_noise = std::sqrt(2.0) * log.sigma_p_Pa / T;
-      add(0, w_min, w_max, sP / kAverage, (qP - mP) / kAverage, VPs / kAverage * rate_noise / krT,
+      add(0, pPs / kAverage, w_min, w_max, sP / kAverage, (qP - mP) / kAverage, VPs / kAverage * rate_noise / krT,
           false);
-      add(1, -w_max, -w_min, sN / kAverage, (qN - mN) / kAverage, VNs / kAverage * rate_noise / krT,
+      add(1, pNs / kAverage, -w_max, -w_min, sN / kAverage, (qN - mN) / kAverage, VNs / kAverage * rate_noise / krT,
           false);
     }
   }
+  // The bench's leakage residuals as a function of p, per chamber, for the interpolation margin.
+  std::vector<std::pair<double, double>> null_points[2];
+  double interpolation_margin[2] = {0.0, 0.0};
   for (const auto& b_data : bench)
     for (std::size_t i = 0; i < b_data.w_V.size(); ++i) {
       const auto& f = b_data.chamber == 0 ? a.flow_P : a.flow_N;
       const double w = b_data.w_V[i], p = b_data.p_Pa[i];
-      add(b_data.chamber, w, w, std::abs(model::FlowGain(f, w, p) * w),
-          b_data.qm_kg_per_s[i] - model::MassFlow(f, w, p), 0.0, true);
+      const double r = b_data.qm_kg_per_s[i] - model::MassFlow(f, w, p);
+      add(b_data.chamber, p, w, w, std::abs(model::FlowGain(f, w, p) * w), r, 0.0, true);
+      if (std::abs(w) < 0.05 * u_max_V && std::isfinite(r)) null_points[b_data.chamber].push_back({p, r});
     }
+  // Between two bench pressures the fit's error can exceed its value at either: by at most
+  // h^2 / 8 max |r''| (linear interpolation's error bound), i.e. an eighth of the largest second
+  // difference of r over evenly spaced points.
+  for (int c = 0; c < 2; ++c) {
+    auto& pts = null_points[c];
+    std::sort(pts.begin(), pts.end());
+    for (std::size_t i = 1; i + 1 < pts.size(); ++i)
+      interpolation_margin[c] = std::max(
+          interpolation_margin[c], std::abs(pts[i + 1].second - 2.0 * pts[i].second + pts[i - 1].second) / 8.0);
+  }
   const auto from_logs = [](const Moments& mo) {
     return mo.n < 10 ? 0.0 : 2.0 * std::sqrt(std::max(0.0, (mo.sum_sq - mo.noise_sq) / static_cast<double>(mo.n)));
   };
-  box.phi_rel = std::min(std::max(Quantile(phi_rel, 0.95), from_logs(log_phi)), 0.95);
   box.psi_rel = std::min(std::max(Quantile(psi_rel, 0.95), from_logs(log_psi)), 0.95);
+  if (!phi_absolute) {
+    // The former bound, still the default (README, identify): the same residuals relative to
+    // the peak |phi|, applied by the box's readers relative to |phi(p)| itself.
+    box.phi_rel = std::min(std::max(Quantile(phi_rel, 0.95), from_logs(log_phi_rel)), 0.95);
+    return box;
+  }
+  // The leakage's error is an absolute bound (formats.md phi_abs_kg_per_s); no relative part is
+  // claimed for it, since nothing in the data scales with phi.
+  box.phi_rel = 0.0;
+  // Per chamber. A benched valve's leakage is measured where it is defined, static at u = 0: the
+  // bench points are few (one per pressure) and nearly exact, and their largest error (where a
+  // 95 % quantile would drop the worst pressure) plus the interpolation margin is the bound. The
+  // logs' near-null residual also carries what no static leakage represents (the spool's lag as
+  // u crosses null, the pressure rate's filtering), so it bounds phi only where no bench does.
+  box.phi_abs_kg_per_s = 0.0;
+  for (int c = 0; c < 2; ++c) {
+    double bound = 0.0;
+    if (!phi_abs[c].empty()) {
+      bound = Quantile(phi_abs[c], 1.0) + interpolation_margin[c];
+    } else {
+      // A band's noise-corrected RMS is itself noisy: bands of fewer than 100 windows join the pool.
+      Moments pooled;
+      for (std::size_t k = 0; k < kBands; ++k) {
+        const Moments& band = log_phi[c * kBands + k];
+        if (band.n >= 100) {
+          bound = std::max(bound, from_logs(band));
+        } else {
+          pooled.sum_sq += band.sum_sq, pooled.noise_sq += band.noise_sq, pooled.n += band.n;
+        }
+      }
+      bound = std::max(bound, from_logs(pooled));
+    }
+    box.phi_abs_kg_per_s = std::max(box.phi_abs_kg_per_s, bound);
+  }
   return box;
 }
 

@@ -95,6 +95,16 @@ CaptureStdout::CaptureStdout() : lock_(CaptureMutex()), saved_(std::cout.rdbuf(o
 
 CaptureStdout::~CaptureStdout() { std::cout.rdbuf(saved_); }
 
+std::size_t CountArg(const py::handle& value, const char* name, double lower, double upper) {
+  if (py::isinstance<py::bool_>(value) || !PyIndex_Check(value.ptr()))
+    throw py::type_error(std::string(name) + ": an integer, found " + py::repr(value).cast<std::string>());
+  const py::int_ index = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
+  if (!index) throw py::error_already_set();
+  const double v = index.cast<double>();
+  CheckRange(name, v, lower, upper);
+  return static_cast<std::size_t>(v);
+}
+
 void CheckRange(const char* name, double value, double lower, double upper) {
   if (!(value >= lower && value <= upper)) {
     char text[200];

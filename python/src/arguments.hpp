@@ -75,4 +75,8 @@ class CaptureStdout {
 // ValueError "NAME must be in [LO, HI], found X", as the CLI's range checks.
 void CheckRange(const char* name, double value, double lower, double upper);
 
+// A count: an integer (Python's or one with __index__, as numpy's) in [LO, HI]. A bool is an int
+// to Python and is refused (TypeError), or True would be a count of 1.
+std::size_t CountArg(const pybind11::handle& value, const char* name, double lower, double upper);
+
 }  // namespace pneumo::python

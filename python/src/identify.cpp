@@ -37,7 +37,7 @@ py::dict Identify(const py::list& log_args, const py::object& initial_arg, const
                   int flow_degree, double segment_length_s, int threads, const py::object& trajectory,
                   const py::object& operating_gains, bool no_coverage, const py::object& output,
                   const py::object& box_out, const py::object& plot,
-                  const py::object& valve_lag_ms) {
+                  const py::object& valve_lag_ms, const std::string& phi_bound) {
   // The CLI's option checks (identify_command.cpp, AddIdentifyCommand). A bool is an int to
   // Python: refused, or True would be a 1 ms lag.
   if (py::isinstance<py::bool_>(valve_lag_ms) ||
@@ -56,6 +56,8 @@ py::dict Identify(const py::list& log_args, const py::object& initial_arg, const
   }
   if (dead_volumes != "auto" && dead_volumes != "free" && dead_volumes != "fixed")
     throw py::value_error("dead_volumes must be 'auto', 'free' or 'fixed', found '" + dead_volumes + "'");
+  if (phi_bound != "relative" && phi_bound != "absolute")
+    throw py::value_error("phi_bound must be 'relative' or 'absolute', found '" + phi_bound + "'");
   CheckRange("flow_degree", flow_degree, 0, 5);
   CheckRange("segment_length_s", segment_length_s, 0.01, 100.0);
   CheckRange("threads", threads, 0, 256);
@@ -73,6 +75,7 @@ py::dict Identify(const py::list& log_args, const py::object& initial_arg, const
         FileArg(operating_gains, "operating_gains", FileKind::kGains, dir, "operating_gains.json");
   a.no_coverage = no_coverage;
   a.dead_volumes = dead_volumes;
+  a.phi_bound = phi_bound;
   a.valve_lag_ms = lag;
   a.autodiff = autodiff;
   a.flow_degree = flow_degree;
@@ -122,12 +125,13 @@ void RegisterIdentify(py::module_& m) {
         py::arg("operating_gains") = py::none(), py::arg("no_coverage") = d.no_coverage,
         py::arg("output") = py::none(), py::arg("box_out") = py::none(),
         py::arg("plot") = py::none(), py::arg("valve_lag_ms") = 0.0,
+        py::arg("phi_bound") = d.phi_bound,
         R"(Fits the actuator model (eq. 1-4) to rig logs: `pneumo identify` itself.
 
 logs, validate_on: pneumo.log/1 paths or log dicts (held-out logs for validate_on); initial: the
 pneumo.model/1 whose geometry, gas and supply are taken as measured (path or dict); flows:
 pneumo.flow/1 flow-bench data; valve_lag_ms: the valves' spool lag in ms, or "auto" to estimate
-it (--valve-lag-ms); the other keywords are the CLI's flags (--dead-volumes, --autodiff,
+it (--valve-lag-ms); the other keywords are the CLI's flags (--dead-volumes, --phi-bound, --autodiff,
 --flow-degree, --segment-length, --threads, --trajectory, --operating-gains, --no-coverage, -o,
 --box-out, --plot) with its defaults. A dict is written to a temporary file first, whose path
 names it in the result. Files are written only when the fit converged.

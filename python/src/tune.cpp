@@ -19,15 +19,16 @@ namespace {
 
 py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::object& trajectory,
               const py::object& spec, const std::string& plant, const py::object& rig,
-              const std::string& mass_range, const py::object& start, std::size_t budget, std::size_t noise_draws, std::size_t noise_joins, std::size_t runs,
+              const std::string& mass_range, const py::object& start, const py::object& budget, const py::object& noise_draws,
+              const py::object& noise_joins, const py::object& runs,
               std::uint64_t seed, int threads, const std::string& domain, double sample_time_s,
               double u_max_V, const py::object& output) {
   if (plant != "model" && plant != "rig") throw py::value_error("plant must be 'model' or 'rig'");
   if (domain != "paper" && domain != "tube") throw py::value_error("domain must be 'paper' or 'tube'");
-  CheckRange("budget", static_cast<double>(budget), 1, 1e8);
-  CheckRange("noise_draws", static_cast<double>(noise_draws), 1, 64);
-  CheckRange("noise_joins", static_cast<double>(noise_joins), 0, 1000);
-  CheckRange("runs", static_cast<double>(runs), 1, 1e7);
+  const std::size_t budget_n = CountArg(budget, "budget", 1, 1e8);
+  const std::size_t draws_n = CountArg(noise_draws, "noise_draws", 1, 64);
+  const std::size_t joins_n = CountArg(noise_joins, "noise_joins", 0, 1000);
+  const std::size_t runs_n = CountArg(runs, "runs", 1, 1e7);
   CheckRange("threads", threads, 0, 256);
   CheckRange("sample_time_s", sample_time_s, 1e-4, 0.1);
   CheckRange("u_max_V", u_max_V, 0.1, 100.0);
@@ -43,10 +44,10 @@ py::dict Tune(const py::object& model_arg, const py::object& box_arg, const py::
   a.plant = plant;
   a.domain = domain;
   a.mass_range = mass_range;
-  a.budget = budget;
-  a.noise_draws = noise_draws;
-  a.noise_joins = noise_joins;
-  a.runs = runs;
+  a.budget = budget_n;
+  a.noise_draws = draws_n;
+  a.noise_joins = joins_n;
+  a.runs = runs_n;
   a.seed = seed;
   a.threads = threads;
   a.sample_time_s = sample_time_s;

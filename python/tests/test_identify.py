@@ -140,9 +140,24 @@ class Identify(unittest.TestCase):
         # A dict is named by the temporary file it was written to.
         self.assertEqual(os.path.basename(r["fit"]["logs"][0]["name"]), "logs[0].csv")
 
+    def test_phi_bound_is_the_clis(self):
+        with scratch() as d:
+            output = os.path.join(d, "model.json")
+            code, out = run_cli("identify", LOGS[0], "--initial", data("nominal_model.json"), "--flow", *FLOWS,
+                                "--phi-bound", "absolute", "-o", output, "--json")
+            self.assertEqual(code, 0)
+            r = pneumo.identify([LOGS[0]], initial=data("nominal_model.json"), flows=FLOWS,
+                                phi_bound="absolute", output=output)
+            assert_same_as_cli(self, r, json.loads(out))
+            self.assertEqual(r["box"]["phi_rel"], 0.0)
+            self.assertGreater(r["box"]["phi_abs_kg_per_s"], 0.0)
+            self.assertNotIn("phi_abs_kg_per_s", self.r["box"])  # the default: relative
+
     def test_bad_options_are_refused_before_the_fit(self):
         with self.assertRaises(ValueError):
             pneumo.identify(LOGS, initial=data("nominal_model.json"), dead_volumes="loose")
+        with self.assertRaises(ValueError):
+            pneumo.identify(LOGS, initial=data("nominal_model.json"), phi_bound="peak")
         with self.assertRaises(ValueError):
             pneumo.identify(LOGS, initial=data("nominal_model.json"), threads=-1)
         with self.assertRaises(ValueError):

@@ -76,6 +76,29 @@ TEST(Coverage, NearNullUncoveredByLargeDitherIsReportedWidenedAndCoveredByHolds)
   EXPECT_DOUBLE_EQ(with.box.phi_rel,
                    std::min(0.95, std::max(2.0 * without.box.phi_rel, model::UncertaintyBox{}.phi_rel)));
   EXPECT_GT(with.box.phi_rel, without.box.phi_rel);
+  // The same rule on the absolute bound (--phi-bound absolute): phi_abs = max(2 x the covered
+  // envelope, the default box's 0.15 x the peak |phi| of the fitted model over [exhaust, supply]).
+  IdentifyOptions absolute, absolute_off;
+  absolute.phi_bound = absolute_off.phi_bound = PhiBound::kAbsolute;
+  absolute_off.coverage.enabled = false;
+  const IdentifyResult abs_without = Identify(logs, initial, flows, absolute_off);
+  const IdentifyResult abs_with = Identify(logs, initial, flows, absolute);
+  ASSERT_TRUE(abs_with.ok() && abs_without.ok()) << abs_with.message << abs_without.message;
+  double peak = 0.0;
+  for (const auto* phi : {&abs_with.model.flow.P.phi_kg_per_s, &abs_with.model.flow.N.phi_kg_per_s})
+    for (int i = 0; i <= 60; ++i) {
+      const double p = abs_with.model.exhaust_pressure_Pa +
+                       (abs_with.model.supply_pressure_Pa - abs_with.model.exhaust_pressure_Pa) * i / 60.0;
+      double value = 0.0;  // Horner in p / 1 bar
+      for (auto c = phi->rbegin(); c != phi->rend(); ++c) value = value * (p / 1e5) + *c;
+      peak = std::max(peak, std::abs(value));
+    }
+  EXPECT_EQ(abs_without.box.phi_rel, 0.0);
+  EXPECT_EQ(abs_with.box.phi_rel, 0.0);
+  EXPECT_GT(abs_without.box.phi_abs_kg_per_s, 0.0);
+  EXPECT_DOUBLE_EQ(abs_with.box.phi_abs_kg_per_s,
+                   std::max(2.0 * abs_without.box.phi_abs_kg_per_s, model::UncertaintyBox{}.phi_rel * peak));
+  EXPECT_EQ(with.box.phi_abs_kg_per_s, 0.0);  // the relative default claims no absolute part
   EXPECT_EQ(with.model.fit.at("coverage").at("uncovered_near_null"), nlohmann::json::array({"N"}));
 
   // The suggestion, run: its dither and hold, 30 s instead of its 60 to keep the test short.

@@ -204,6 +204,41 @@ namespace {
 // --valve-lag-ms: a given lag is recorded in the model (fit.valve_lag) and said; a value that is
 // neither a number of ms in [0, 100] nor auto is exit 2 naming the option, before anything is
 // written, in identify and in the pipeline.
+// --phi-bound absolute: the box's leakage bound in kg/s (formats.md phi_abs_kg_per_s) with
+// phi_rel 0, recorded in the provenance; relative (the default) writes no absolute part; any
+// other value is exit 2 before anything is written.
+TEST(IdentifyCommand, PhiBoundAbsoluteWritesTheAbsoluteLeakageBound) {
+  const auto dir = TempDir();
+  const std::string args = kData + "/logs/tracking_17kg.csv --initial " + kData +
+                           "/nominal_model.json --flow " + kData + "/flow_bench_P.csv " + kData +
+                           "/flow_bench_N.csv";
+  for (const std::string bound : {"absolute", "relative"}) {
+    const Output r = RunCommand(kPneumo + " identify " + args + " --phi-bound " + bound + " --box-out " +
+                                (dir / (bound + "_box.json")).string() + " -o " +
+                                (dir / (bound + ".json")).string());
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const pneumo::model::UncertaintyBox box = pneumo::model::ReadBox((dir / (bound + "_box.json")).string());
+    const pneumo::model::Model m = pneumo::model::ReadModel((dir / (bound + ".json")).string());
+    EXPECT_EQ(m.provenance.at("options").at("phi_bound"), bound);
+    if (bound == "absolute") {
+      EXPECT_EQ(box.phi_rel, 0.0);
+      // Both valves benched: the fit's leakage error at the bench points, below the leakage
+      // itself (1.5 % of C_max: 0.11 g/s at the pressure ends on the bench files), and not 0.
+      EXPECT_GT(box.phi_abs_kg_per_s, 0.0);
+      EXPECT_LT(box.phi_abs_kg_per_s, 1e-4);
+      EXPECT_THAT(r.out, HasSubstr(" g/s (absolute)"));
+    } else {
+      EXPECT_GT(box.phi_rel, 0.0);
+      EXPECT_EQ(box.phi_abs_kg_per_s, 0.0);
+    }
+  }
+  const Output b = RunCommand(kPneumo + " identify " + args + " --phi-bound peak -o " +
+                              (dir / "bad.json").string());
+  EXPECT_EQ(b.exit_code, 2) << b.out;
+  EXPECT_THAT(b.out, HasSubstr("--phi-bound"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.json"));
+}
+
 TEST(IdentifyCommand, ValveLagIsRecordedAndABadOneIsRefusedBeforeWriting) {
   const auto dir = TempDir();
   const std::string log = kData + "/logs/tracking_17kg.csv";

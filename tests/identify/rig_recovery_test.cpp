@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <span>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -37,7 +38,8 @@ std::unique_ptr<RigCase> DefaultRigCase() {
   c->true_mass_kg = {17.0, 37.0};
   c->held_out_mass_kg = 27.0;
   c->held_out = test::RigTrackingLog(c->params, 27.0, 1.0, 8.0, 23);
-  const IdentifyOptions options;
+  IdentifyOptions options;
+  options.phi_bound = PhiBound::kAbsolute;  // the leakage bound checked below (the rest is the same)
   c->result = Identify(c->logs, test::PerturbedInitial(c->params), test::RigFlowBench(c->params),
                        options, {c->held_out});
   return c;
@@ -62,7 +64,8 @@ std::unique_ptr<RigCase> LargeRigCase() {
   c->true_mass_kg = {60.0};
   c->held_out_mass_kg = 60.0;
   c->held_out = test::RigTrackingLog(p, 60.0, 1.0, 6.0, 32, /*amplitude_m=*/0.3);
-  const IdentifyOptions options;
+  IdentifyOptions options;
+  options.phi_bound = PhiBound::kAbsolute;
   c->result = Identify(c->logs, test::PerturbedInitial(p), test::RigFlowBench(p), options,
                        {c->held_out});
   return c;
@@ -139,6 +142,28 @@ void CheckRecovery(const RigCase& c, const char* tag) {
     EXPECT_GT(fraction, 0.90) << "box dry_friction_rel " << rel;
   }
 
+  // The box's leakage bound must hold the rig's true leakage q(0, p) at the visited pressures
+  // below supply: |phi(p) - q_rig(0, p)| <= phi_rel |phi(p)| + phi_abs on >= 90 % of 41 points
+  // per chamber (the bound is a 95 % envelope of the data's residuals, not a sup).
+  for (const rig::Chamber ch : {rig::Chamber::kP, rig::Chamber::kN}) {
+    test::PressureRange range = test::VisitedPressures(c.logs, ch);
+    range.hi_Pa = std::min(range.hi_Pa, c.params.supply_pressure_Pa);
+    const auto& phi = (ch == rig::Chamber::kP ? r.model.flow.P : r.model.flow.N).phi_kg_per_s;
+    int covered = 0;
+    double worst = 0.0;
+    for (int i = 0; i <= 40; ++i) {
+      const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 40.0;
+      const double fitted = model::EvaluatePolynomial(std::span<const double>(phi), p);
+      const double err = std::abs(fitted - rig::ChamberMassFlow(c.params, ch, 0.0, p));
+      worst = std::max(worst, err);
+      covered += err <= r.box.phi_rel * std::abs(fitted) + r.box.phi_abs_kg_per_s ? 1 : 0;
+    }
+    std::printf("[%s] leakage %c: box phi %.3f + %.3g g/s, worst error %.3g g/s, held on %d of 41\n",
+                tag, ch == rig::Chamber::kP ? 'P' : 'N', r.box.phi_rel, 1e3 * r.box.phi_abs_kg_per_s,
+                1e3 * worst, covered);
+    EXPECT_GE(covered, 37) << "phi bound of chamber " << (ch == rig::Chamber::kP ? 'P' : 'N');
+  }
+
   // The data-derived friction rate must hold how fast the rig's own sliding friction changes along
   // its motion: d/dt [(F_s - F_c) exp(-(v/v_s)^2)] = (F_s - F_c) (-2 z exp(-z^2)) / v_s dv/dt,
   // z = v/v_s, with dv/dt from the log's velocity over +-5 samples, at the sliding samples
@@ -198,23 +223,22 @@ TEST(IdentifyVirtualRig, RecoversALargerRigFromItsOwnDataWithAMassPriorThirtyPer
 
 // Without a flow bench the box comes from the logs alone, and must still hold the fit's real
 // flow error: at the pressures the logs visit (below supply) and |w| of 0.2, 0.5, 1 x u_max, the
-// rig's true static flow differs from the fitted one by at most phi_rel |phi|_peak +
+// rig's true static flow differs from the fitted one by at most phi_rel |phi| + phi_abs +
 // psi_rel |psi w| on at least 90 % of the points. (A box of zeros once came out here.)
 TEST(IdentifyVirtualRig, BoxFromLogsAloneHoldsTheFitsFlowError) {
   const rig::RigParams params = rig::DefaultRigParams();
   const std::vector<NamedLog> logs = {test::RigTrackingLog(params, 17.0, 1.1, 15.0, 2),
                                       test::RigTrackingLog(params, 27.0, 0.9, 20.0, 1)};
-  const IdentifyResult r = Identify(logs, test::PerturbedInitial(params), {}, IdentifyOptions{});
+  for (const PhiBound bound : {PhiBound::kAbsolute, PhiBound::kRelative}) {
+  IdentifyOptions options;
+  options.phi_bound = bound;
+  const IdentifyResult r = Identify(logs, test::PerturbedInitial(params), {}, options);
   ASSERT_TRUE(r.ok()) << r.message;
   std::size_t points = 0, covered = 0;
   for (const rig::Chamber ch : {rig::Chamber::kP, rig::Chamber::kN}) {
     const auto& fit = ch == rig::Chamber::kP ? r.model.flow.P : r.model.flow.N;
     const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V,
                                             fit.psi_neg_kg_per_s_V};
-    double phi_peak = 0.0;
-    for (int i = 0; i <= 60; ++i)
-      phi_peak = std::max(phi_peak, std::abs(model::EvaluatePolynomial(
-                                        f.phi, 1e5 + 6e5 * i / 60.0)));
     test::PressureRange range = test::VisitedPressures(logs, ch);
     range.hi_Pa = std::min(range.hi_Pa, params.supply_pressure_Pa);
     const double u_max = rig::ValveOf(params, ch).u_max_V;
@@ -222,14 +246,18 @@ TEST(IdentifyVirtualRig, BoxFromLogsAloneHoldsTheFitsFlowError) {
       for (int i = 0; i <= 20; ++i, ++points) {
         const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 20.0, w = w_rel * u_max;
         const double err = std::abs(model::MassFlow(f, w, p) - rig::ChamberMassFlow(params, ch, w, p));
-        const double allowed = r.box.phi_rel * phi_peak + r.box.psi_rel * std::abs(model::FlowGain(f, w, p) * w);
+        const double allowed = r.box.phi_rel * std::abs(model::EvaluatePolynomial(f.phi, p)) +
+                               r.box.phi_abs_kg_per_s +
+                               r.box.psi_rel * std::abs(model::FlowGain(f, w, p) * w);
         covered += err <= allowed ? 1 : 0;
       }
   }
   const double fraction = static_cast<double>(covered) / static_cast<double>(points);
-  std::printf("box phi %.3f psi %.3f holds the fitted flow's error on %.1f %% of %zu points\n",
-              r.box.phi_rel, r.box.psi_rel, 100.0 * fraction, points);
-  EXPECT_GT(fraction, 0.90);
+  std::printf("[%s] box phi %.3f + %.3g g/s psi %.3f holds the fitted flow's error on %.1f %% of %zu "
+              "points\n", ToString(bound), r.box.phi_rel, 1e3 * r.box.phi_abs_kg_per_s, r.box.psi_rel,
+              100.0 * fraction, points);
+  EXPECT_GT(fraction, 0.90) << ToString(bound);
+  }
 }
 
 // Near-null flow error of a chamber: max over the range of |phi_fit(p) - q_rig(0, p)|, relative to

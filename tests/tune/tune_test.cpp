@@ -232,6 +232,10 @@ TEST(Tune, RefusesUnusableOptions) {
   o.bounds = {};
   o.budget = 10;                                        // not one evaluation of 3 x 153 scenarios
   EXPECT_THROW(Tune(base, o), std::invalid_argument);
+  o.budget = TuneOptions{}.budget;
+  o.noise_draws = 0;                                    // joins come from the noise replicates
+  o.noise_joins = 1;
+  EXPECT_THROW(Tune(base, o), std::invalid_argument);
 }
 
 }  // namespace

@@ -225,6 +225,8 @@ TuneResult Tune(const validate::Scenario& base_in, const TuneOptions& options) {
   if (options.threads < 1) throw std::invalid_argument("tune: threads must be >= 1");
   if (options.max_rounds < 1 || (options.global_evaluations < 1 && !options.start))
     throw std::invalid_argument("tune: needs at least one round and a global search or a start");
+  if (options.noise_joins > 0 && options.noise_draws == 0)
+    throw std::invalid_argument("tune: noise_joins needs noise_draws > 0 (the draws that join come from them)");
   const auto started = std::chrono::steady_clock::now();
 
   validate::Scenario base = base_in;

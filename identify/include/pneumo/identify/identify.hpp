@@ -75,6 +75,9 @@ FlowChamber ChamberOfFlow(const model::FlowMeasurements& flow, const std::string
 enum class DeadVolumes { kAuto, kFree, kFixed };
 const char* ToString(DeadVolumes mode);
 
+enum class PhiBound { kRelative, kAbsolute };
+const char* ToString(PhiBound bound);
+
 struct IdentifyOptions {
   int flow_degree{0};             // 0: choose from the data in [1, max_flow_degree]
   int max_flow_degree{5};
@@ -98,6 +101,12 @@ struct IdentifyOptions {
   // in the output-error fit. 0 (the default): no tie. Not the default yet: on the README's
   // one-bench example a 5 % tie widens the logs-derived box (the logs disagree with it there).
   double valve_prior_rel{0.0};
+  // The box's leakage bound. kRelative (the default for now: README, identify): phi_rel, the
+  // near-null flow error relative to the peak |phi|, which the box's readers apply relative to
+  // |phi(p)| and so to nothing near phi's root. kAbsolute: phi_abs_kg_per_s (formats.md), per
+  // chamber the bench's largest leakage error plus an interpolation margin, or, for a chamber
+  // without bench, the logs' near-null flow error per 1 bar band; phi_rel 0.
+  PhiBound phi_bound{PhiBound::kRelative};
   // First-order lag of the valves' spools [s]: the flow functions are static, so the logs' u
   // drives them through dx/dt = (u - x) / lag, as its mean over each sample interval. 0: none
   // (u itself). A 2 ms lag ignored biases the near-null flow by ~0.05 g/s on the virtual rig,
