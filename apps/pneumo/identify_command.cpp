@@ -187,7 +187,7 @@ int RunIdentify(const IdentifyArgs& args) {
                   1e3 * result.valve_lag_s);
       for (const auto& [lag_s, fit] : result.valve_lag_scores)
         std::printf(" %.3g ms %.2f %%", 1e3 * lag_s, fit);
-      std::printf(")%s\n", result.valve_lag_s >= 6e-3
+      std::printf(")%s\n", result.valve_lag_at_range_end
                                ? "; at the end of the candidates' range, the lag may be longer"
                                : "");
     } else if (result.valve_lag_s > 0.0) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "coverage.hpp"
@@ -488,36 +489,34 @@ IdentifyResult IdentifyEstimatingLag(const std::vector<NamedLog>& logs,
   scan.compute_covariance = false;
   scan.coverage.enabled = false;
   if (scan.dead_volumes == DeadVolumes::kAuto) scan.dead_volumes = DeadVolumes::kFixed;
-  std::vector<std::pair<double, double>> scores;
-  const auto score_at = [&](double lag_s) {
+  constexpr int kLargestCandidateMs = 6;
+  std::vector<std::pair<double, double>> scores;  // the candidates that fitted: (lag, score)
+  std::optional<double> best;
+  double best_lag = 0.0;
+  const auto try_lag = [&](double lag_s) {
     scan.valve_lag_s = lag_s;
     const IdentifyResult r = Identify(logs, initial, flows, scan, {});
-    double score = -1e300;
-    if (r.ok()) {
-      score = 0.0;
-      for (const LogFit& f : r.logs) score += 0.5 * (f.p_P_fit_percent + f.p_N_fit_percent);
-      score /= static_cast<double>(r.logs.size());
-      if (!std::isfinite(score)) score = -1e300;
-    }
+    if (!r.ok()) return;
+    double score = 0.0;
+    for (const LogFit& f : r.logs) score += 0.5 * (f.p_P_fit_percent + f.p_N_fit_percent);
+    score /= static_cast<double>(r.logs.size());
+    if (!std::isfinite(score)) return;
     scores.emplace_back(lag_s, score);
-    return score;
+    if (!best || score > *best) best = score, best_lag = lag_s;
   };
-  double best_lag = 0.0, best = -1e300;
-  for (int k = 0; k <= 6; ++k)
-    if (const double s = score_at(1e-3 * k); s > best) best = s, best_lag = 1e-3 * k;
-  for (const double lag_s : {best_lag - 0.5e-3, best_lag + 0.5e-3})
-    if (lag_s >= 0.0)
-      if (const double s = score_at(lag_s); s > best) best = s, best_lag = lag_s;
+  for (int k = 0; k <= kLargestCandidateMs; ++k) try_lag(1e-3 * k);
+  const double coarse_best = best_lag;
+  for (const double lag_s : {coarse_best - 0.5e-3, coarse_best + 0.5e-3})
+    if (lag_s >= 0.0 && best) try_lag(lag_s);
   std::sort(scores.begin(), scores.end());
   IdentifyOptions final_options = options;
   final_options.estimate_valve_lag = false;
   final_options.valve_lag_s = best_lag;
   IdentifyResult r = Identify(logs, initial, flows, final_options, validation_logs);
-  if (!(best > -1e299)) return r;  // no candidate fitted: nothing was estimated
+  if (!best) return r;  // no candidate fitted: nothing was estimated
   r.valve_lag_estimated = true;
-  r.valve_lag_scores.clear();
-  for (const auto& [lag_s, s] : scores)
-    if (s > -1e299) r.valve_lag_scores.emplace_back(lag_s, s);
+  r.valve_lag_scores = scores;
+  r.valve_lag_at_range_end = best_lag >= 1e-3 * kLargestCandidateMs;
   if (r.model.fit.is_object() && r.model.fit.contains("valve_lag"))
     r.model.fit["valve_lag"] = ResultToJson(r).at("fit").at("valve_lag");
   if (r.model.provenance.contains("options"))  // what was asked: the estimate

@@ -51,6 +51,7 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
       for (const auto& [lag_s, fit_percent] : r.valve_lag_scores)
         scores.push_back({{"lag_s", lag_s}, {"pressure_fit_percent", fit_percent}});
       lag["scores"] = scores;
+      lag["at_range_end"] = r.valve_lag_at_range_end;
     }
     fit["valve_lag"] = lag;
   }

@@ -72,15 +72,15 @@ model::RigLog RecordTrackingExperiment(const RigParams& params,
   const double chirp_start_s = options.duration_s - options.chirp_s;
   const double chirp_centre_m = reference.At(chirp_start_s).y_m;
   if (options.chirp_s > 0.0) {
+    PNEUMO_THROW_UNLESS(options.chirp_amplitude_m >= 0.0 && std::isfinite(options.chirp_amplitude_m),
+                        "RecordTrackingExperiment: the chirp amplitude must be finite and >= 0 m");
     // The chirp swings about where the moves end: it must stay inside the stroke (y = 0 mid-way).
     char what[200];
     std::snprintf(what, sizeof what,
                   "RecordTrackingExperiment: the chirp (%.4g m about %.4g m) leaves the %.4g m "
                   "stroke",
                   options.chirp_amplitude_m, chirp_centre_m, params.geometry.stroke_m);
-    PNEUMO_THROW_UNLESS(options.chirp_amplitude_m >= 0.0 &&
-                            std::abs(chirp_centre_m) + options.chirp_amplitude_m <
-                                0.5 * params.geometry.stroke_m,
+    PNEUMO_THROW_UNLESS(std::abs(chirp_centre_m) + options.chirp_amplitude_m < 0.5 * params.geometry.stroke_m,
                         what);
   }
   const auto reference_at = [&](double t) {

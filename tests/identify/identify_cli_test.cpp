@@ -272,6 +272,8 @@ TEST(IdentifyCommand, ValveLagIsRecordedAndABadOneIsRefusedBeforeWriting) {
   const auto& lag = e.fit.at("valve_lag");
   EXPECT_TRUE(lag.at("estimated").get<bool>());
   EXPECT_NEAR(lag.at("lag_s").get<double>(), 0.002, 0.001);
+  EXPECT_FALSE(lag.at("at_range_end").get<bool>());
+  EXPECT_THAT(a.out, ::testing::Not(HasSubstr("at the end of the candidates' range")));
   EXPECT_GE(lag.at("scores").size(), 8u);  // 0..6 ms, then the best one's neighbours
   EXPECT_TRUE(e.provenance.at("options").at("estimate_valve_lag").get<bool>());
   EXPECT_EQ(e.provenance.at("options").at("valve_lag_s").get<double>(),

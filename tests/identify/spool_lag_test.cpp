@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "dataset.hpp"
+#include "pneumo/identify/identify.hpp"
+#include "rig_support.hpp"
 
 namespace pneumo::identify::detail {
 namespace {
@@ -36,6 +38,27 @@ TEST(SpoolLog, IntervalMeansOfTheFirstOrderStepResponse) {
   EXPECT_EQ(spool->t_s, log.t_s);
   // Hand values: the step's first interval averages 2 - 3 (lag / h) (1 - e^-2) = 0.70300 V.
   EXPECT_NEAR(spool->u_V[5], 2.0 - 1.5 * (1.0 - std::exp(-2.0)), 1e-12);
+}
+
+// The estimate's candidates end at 6 ms (then +-0.5 ms about the best): a rig whose spools lag
+// 9 ms is estimated at the range's end, and the result says so; the default rig's 2 ms is not.
+TEST(ValveLagEstimate, SaysWhenItIsAtTheEndOfTheCandidatesRange) {
+  for (const double lag_s : {0.002, 0.009}) {
+    rig::RigParams params = rig::DefaultRigParams();
+    params.valve_P.spool_time_constant_s = params.valve_N.spool_time_constant_s = lag_s;
+    IdentifyOptions options;
+    options.estimate_valve_lag = true;
+    options.coverage.enabled = false;
+    const IdentifyResult r = Identify({test::RigTrackingLog(params, 27.0, 1.0, 12.0, 5)},
+                                      test::PerturbedInitial(params), test::RigFlowBench(params), options);
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_TRUE(r.valve_lag_estimated);
+    EXPECT_GE(r.valve_lag_scores.size(), 8u);  // 0..6 ms and at least one neighbour
+    EXPECT_EQ(r.valve_lag_at_range_end, lag_s > 0.006) << "estimate " << r.valve_lag_s << " s";
+    if (lag_s < 0.006) {
+      EXPECT_NEAR(r.valve_lag_s, lag_s, 0.001);
+    }
+  }
 }
 
 }  // namespace

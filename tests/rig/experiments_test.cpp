@@ -168,6 +168,17 @@ TEST(TrackingExperiment, ChirpTailFollowsTheLinearChirpAboutWhereTheMovesEnd) {
   EXPECT_THROW(RecordTrackingExperiment(DefaultRigParams(), options), std::invalid_argument);
   options.chirp_amplitude_m = half_stroke - std::abs(centre) - 1e-3;
   EXPECT_NO_THROW(RecordTrackingExperiment(DefaultRigParams(), options));
+  // A negative or NaN amplitude is refused as such, not as leaving the stroke.
+  for (const double bad : {-0.01, std::nan("")}) {
+    options.chirp_amplitude_m = bad;
+    try {
+      RecordTrackingExperiment(DefaultRigParams(), options);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("chirp amplitude must be finite and >= 0 m"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(FlowBench, RecordsTheStaticCharacteristicWithPositiveFlowIntoTheChamber) {

@@ -199,6 +199,8 @@ struct IdentifyResult {
   double valve_lag_s{};
   bool valve_lag_estimated{false};
   std::vector<std::pair<double, double>> valve_lag_scores;  // (lag [s], fit [%])
+  // The estimate is the largest candidate's (6 ms) or beyond it: the true lag may be longer.
+  bool valve_lag_at_range_end{false};
   // The data-derived dry_friction_rate_N_per_s (the box's, and fit.friction_rate): a Stribeck
   // curve F_c + dF exp(-(v/v_s)^2)
   // fitted to the sliding friction they show; the rate is its steepest slope dF sqrt(2/e) / v_s
