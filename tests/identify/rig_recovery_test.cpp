@@ -264,15 +264,13 @@ TEST(IdentifyVirtualRig, BoxFromLogsAloneHoldsTheFitsFlowError) {
 // the rig's largest |q(w, p)| there (StaticFlowError's scale).
 double NullFlowError(const model::ChamberFlow& fit, const rig::RigParams& params, rig::Chamber ch,
                      const test::PressureRange& range) {
-  const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V, fit.psi_neg_kg_per_s_V};
   const double u_max = rig::ValveOf(params, ch).u_max_V;
-  double err = 0.0, scale = 0.0;
+  double scale = 0.0;
   for (int i = 0; i <= 40; ++i) {
     const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 40.0;
-    err = std::max(err, std::abs(model::MassFlow(f, 0.0, p) - rig::ChamberMassFlow(params, ch, 0.0, p)));
     for (double w : {-u_max, u_max}) scale = std::max(scale, std::abs(rig::ChamberMassFlow(params, ch, w, p)));
   }
-  return err / scale;
+  return test::NullFlowErrorKgPerS(fit, params, ch, range) / scale;
 }
 
 // Two servodistributors of one type differ a little (the default rig's N valve has 4 % less

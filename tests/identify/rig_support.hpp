@@ -33,11 +33,19 @@ inline identify::NamedLog RigTrackingLog(rig::RigParams params, double mass_kg,
           std::move(log), ""};
 }
 
-inline std::vector<identify::NamedFlow> RigFlowBench(const rig::RigParams& params) {
+// Which valves a bench file exists for.
+enum class Benched { kBoth, kPOnly, kNone };
+
+// Flow-bench files of the rig's valves (seeds 11 and 12), up to `pressure_max_Pa` when given.
+inline std::vector<identify::NamedFlow> RigFlowBench(const rig::RigParams& params,
+                                                     Benched which = Benched::kBoth,
+                                                     double pressure_max_Pa = 0.0) {
   std::vector<identify::NamedFlow> out;
   for (const rig::Chamber c : {rig::Chamber::kP, rig::Chamber::kN}) {
+    if (which == Benched::kNone || (which == Benched::kPOnly && c == rig::Chamber::kN)) continue;
     rig::FlowBenchOptions o;
     o.seed = c == rig::Chamber::kP ? 11 : 12;
+    if (pressure_max_Pa > 0.0) o.pressure_max_Pa = pressure_max_Pa;
     out.push_back({c == rig::Chamber::kP ? "bench_P" : "bench_N",
                    rig::RecordFlowBench(params, c, o),
                    c == rig::Chamber::kP ? identify::FlowChamber::kP : identify::FlowChamber::kN,
@@ -76,6 +84,21 @@ inline PressureRange VisitedPressures(const std::vector<identify::NamedLog>& log
     r.hi_Pa = std::max(r.hi_Pa, *std::max_element(p.begin(), p.end()));
   }
   return r;
+}
+
+// Largest |phi_fit(p) - q_rig(0, p)| over 41 pressures of `range` in one chamber [kg/s]: the
+// fitted leakage's error against the rig's true flow at null.
+inline double NullFlowErrorKgPerS(const model::ChamberFlow& fit, const rig::RigParams& params,
+                                  rig::Chamber chamber, const PressureRange& range) {
+  const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V,
+                                          fit.psi_neg_kg_per_s_V};
+  double err = 0.0;
+  for (int i = 0; i <= 40; ++i) {
+    const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 40.0;
+    err = std::max(err, std::abs(model::MassFlow(f, 0.0, p) -
+                                 rig::ChamberMassFlow(params, chamber, 0.0, p)));
+  }
+  return err;
 }
 
 // |q_model(w, p) - q_rig(w, p)| over p in the range (41 points) and w in

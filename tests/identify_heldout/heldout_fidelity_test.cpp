@@ -22,7 +22,7 @@
 namespace pneumo::identify {
 namespace {
 
-enum class Bench { kBoth, kPOnly, kNone };
+using Bench = test::Benched;
 
 struct Config {
   std::string name;
@@ -48,19 +48,6 @@ rig::RigParams Rig(double bore_m, double rod_m, double stroke_m, double supply_b
   return p;
 }
 
-std::vector<NamedFlow> Benches(const rig::RigParams& params, Bench which) {
-  std::vector<NamedFlow> out;
-  for (const rig::Chamber c : {rig::Chamber::kP, rig::Chamber::kN}) {
-    if (which == Bench::kNone || (which == Bench::kPOnly && c == rig::Chamber::kN)) continue;
-    rig::FlowBenchOptions o;
-    o.seed = c == rig::Chamber::kP ? 11 : 12;
-    o.pressure_max_Pa = params.supply_pressure_Pa - 0.1e5;
-    out.push_back({c == rig::Chamber::kP ? "bench_P" : "bench_N", rig::RecordFlowBench(params, c, o),
-                   c == rig::Chamber::kP ? FlowChamber::kP : FlowChamber::kN, ""});
-  }
-  return out;
-}
-
 // The loop with a random-level dither held 40 ms and reference holds of 1-3 s
 // (`pneumo-rig record --experiment holds`), ending in `chirp_s` of a 0.2-3 Hz chirp.
 NamedLog HoldsLog(rig::RigParams params, double mass_kg, double amplitude_m, double dither_V,
@@ -82,21 +69,6 @@ double NearNullShare(const std::vector<NamedLog>& logs) {
       near += std::abs(u) < 0.5 ? 1 : 0;
     }
   return static_cast<double>(near) / static_cast<double>(n);
-}
-
-// Largest |phi_fit(p) - q_rig(0, p)| over the held-out log's pressures in one chamber [kg/s]: at
-// a hold the pressure settles where the flow vanishes, so this error moves it.
-double NullFlowError(const model::ChamberFlow& fit, const rig::RigParams& params,
-                     rig::Chamber chamber, const test::PressureRange& range) {
-  const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V,
-                                          fit.psi_neg_kg_per_s_V};
-  double err = 0.0;
-  for (int i = 0; i <= 40; ++i) {
-    const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 40.0;
-    err = std::max(err, std::abs(model::MassFlow(f, 0.0, p) -
-                                 rig::ChamberMassFlow(params, chamber, 0.0, p)));
-  }
-  return err;
 }
 
 struct Row {
@@ -124,8 +96,8 @@ Row Measure(const Config& c, bool with_holds, bool estimate_lag) {
   // said explicitly (the default, which --dead-volumes auto may replace).
   options.dead_volumes = DeadVolumes::kFixed;
   options.estimate_valve_lag = estimate_lag;
-  const IdentifyResult r = Identify(logs, test::PerturbedInitial(c.params),
-                                    Benches(c.params, c.bench), options, {held_out});
+  const auto benches = test::RigFlowBench(c.params, c.bench, c.params.supply_pressure_Pa - 0.1e5);
+  const IdentifyResult r = Identify(logs, test::PerturbedInitial(c.params), benches, options, {held_out});
   EXPECT_TRUE(r.ok()) << ToString(r.status) << ": " << r.message;
   if (!r.ok()) return {};
   options.estimate_valve_lag = false;
@@ -144,10 +116,10 @@ Row Measure(const Config& c, bool with_holds, bool estimate_lag) {
   row.k_rel = r.model.gas.polytropic_k / c.params.gas.polytropic_k - 1.0;
   row.b_rel = r.model.mechanics.viscous_N_s_per_m / c.params.friction.viscous_N_s_per_m - 1.0;
   row.F_rel = r.model.mechanics.dry_friction_N / c.params.friction.coulomb_N - 1.0;
-  const double null_P = NullFlowError(r.model.flow.P, c.params, rig::Chamber::kP,
-                                      test::VisitedPressures({held_out}, rig::Chamber::kP));
-  const double null_N = NullFlowError(r.model.flow.N, c.params, rig::Chamber::kN,
-                                      test::VisitedPressures({held_out}, rig::Chamber::kN));
+  const double null_P = test::NullFlowErrorKgPerS(r.model.flow.P, c.params, rig::Chamber::kP,
+                                                 test::VisitedPressures({held_out}, rig::Chamber::kP));
+  const double null_N = test::NullFlowErrorKgPerS(r.model.flow.N, c.params, rig::Chamber::kN,
+                                                 test::VisitedPressures({held_out}, rig::Chamber::kN));
   char lag[32] = "none";
   if (estimate_lag) std::snprintf(lag, sizeof lag, "auto: %.3g ms", 1e3 * r.valve_lag_s);
   std::printf("| %s | %s | %s | %.0f / %.0f %% | %.1f / %.1f | %.1f / %.1f | %.3f / %.3f | %.1f %% | "
