@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "pneumo/tune/tune.hpp"
 #include "pneumo/validate/monte_carlo.hpp"
@@ -87,6 +88,46 @@ TEST(Tune, StaysInItsBoundsAndBudgetAndReportsTheObjectiveOfItsGains) {
                                       2, validate::SampleSeed(o.seed, 0x64726177));
   ASSERT_EQ(initial.size(), set);
   EXPECT_EQ(*r.start_objective, Evaluate(base, *o.start, initial, o.spec, 1).objective);
+}
+
+// With noise_joins the breaking noise draws join the set as found plants do: each round joins at
+// most that many, only of those that broke the spec, and the final set is the initial one plus
+// every round's joins (plants and draws); what Tune reports is its gains' J on that set.
+TEST(Tune, NoiseDrawsThatBreakTheSpecJoinTheSet) {
+  const validate::Scenario base = ShortScenario();
+  TuneOptions o;
+  o.spec = TrackingSpec();
+  o.spec.rules[0].max = 0.0003;  // 0.3 mm: some draws break it every round, more than joins allow
+  o.lhs_scenarios = 2;
+  o.threads = 2;
+  o.global_evaluations = 7;
+  o.local_evaluations = 3;
+  o.falsify_budget = 8;
+  o.falsify_batch = 4;
+  o.max_rounds = 3;
+  o.noise_joins = 2;
+  const std::size_t initial = 1 + validate::kCornerCount + 2;
+  o.budget = 40 * initial;
+  const TuneResult r = Tune(base, o);
+  ASSERT_FALSE(r.rounds.empty());
+  std::size_t joined = 0, breaking = 0;
+  for (const Round& k : r.rounds) {
+    std::printf("round: J %.4g over %zu, replicates %zu, breaking %zu, joined %zu\n", k.objective,
+                k.scenarios, k.replicates, k.replicates_breaking, k.replicates_added);
+    EXPECT_LE(k.replicates_added, o.noise_joins);
+    EXPECT_LE(k.replicates_added, k.replicates_breaking);
+    EXPECT_EQ(k.replicates, k.scenarios * o.noise_draws);
+    EXPECT_TRUE(k.replicates_added == 0 || k.added);
+    joined += k.replicates_added;
+    breaking += k.replicates_breaking;
+  }
+  EXPECT_GT(breaking, 0u) << "the limit was meant to be broken by some draws";
+  EXPECT_GT(joined, 0u);
+  // Each round's set is the previous one plus what joined it: the last round's, plus its own joins.
+  for (std::size_t k = 1; k < r.rounds.size(); ++k)
+    EXPECT_GE(r.rounds[k].scenarios, r.rounds[k - 1].scenarios + r.rounds[k - 1].replicates_added);
+  EXPECT_GE(r.scenarios.size(), initial + joined);
+  EXPECT_EQ(Evaluate(base, r.gains, r.scenarios, o.spec, 1).objective, r.final.objective);
 }
 
 // The cutting plane: a set that knows only the nominal plant meets a spec that the box's heavy
@@ -199,6 +240,22 @@ TEST(TuneFalsify, NoiseReplicatesAreTheSetsPlantsUnderFreshNoise) {
     EXPECT_TRUE(plant_of_the_set);
     EXPECT_FALSE(seed_of_the_set);
   }
+  // The one left out is the least bad of the breaking draws: with room for all, it is the one
+  // more that joins, and no worse than the last joined one.
+  o.noise_joins = breaking;
+  const Falsified every = Falsify(base, g, set, set_worst / *o.spec.rules[0].max, o, 0, 1000);
+  ASSERT_EQ(every.added.size(), breaking);
+  std::size_t left_out = 0;
+  for (const validate::Sample& a : every.added) {
+    bool joined_before = false;
+    for (const validate::Sample& b : joined.added)
+      joined_before |= a.sensor_seed == b.sensor_seed && a.perturbation.mass == b.perturbation.mass;
+    if (joined_before) continue;
+    ++left_out;
+    EXPECT_GT(error(a), *o.spec.rules[0].max);
+    EXPECT_LE(error(a), previous);
+  }
+  EXPECT_EQ(left_out, 1u);
 }
 
 // Each plant under its own seed, then under fresh ones, draw-major.
