@@ -243,7 +243,8 @@ Coverage AssessCoverage(const model::Model& m, const std::vector<OperatingPoint>
 }
 
 model::UncertaintyBox WidenForCoverage(const model::UncertaintyBox& box, const model::Model& m,
-                                       Coverage* coverage, const CoverageOptions& options) {
+                                       bool phi_absolute, Coverage* coverage,
+                                       const CoverageOptions& options) {
   model::UncertaintyBox out = box;
   const model::UncertaintyBox prior;
   auto widen = [&](double covered, double prior_value) {
@@ -257,7 +258,7 @@ model::UncertaintyBox WidenForCoverage(const model::UncertaintyBox& box, const m
   const double priors[2] = {prior.phi_rel, prior.psi_rel};
   for (int k = 0; k < 2; ++k) {
     if (!flags[k][0] && !flags[k][1]) continue;
-    if (k == 0 && *fields[k] == 0.0) continue;  // phi's bound is absolute: widened below
+    if (k == 0 && phi_absolute) continue;  // phi's bound is absolute: widened below
     const double before = *fields[k];
     *fields[k] = widen(before, priors[k]);
     s << (s.tellp() > 0 ? "; " : "") << names[k] << " " << Number(before)
@@ -267,10 +268,9 @@ model::UncertaintyBox WidenForCoverage(const model::UncertaintyBox& box, const m
       << Number(options.widen_factor) << " x the envelope of the covered regions, the default "
       << "box's " << Number(priors[k]) << "), at most 0.95)";
   }
-  // The leakage's absolute bound (--phi-bound absolute, where phi_rel is 0): near null the same
-  // rule, its prior the default box's relative bound on the largest |phi| (what "phi +-15 %"
-  // allows at worst).
-  if (box.phi_rel == 0.0 && (coverage->uncovered_near_null[0] || coverage->uncovered_near_null[1])) {
+  // The leakage's absolute bound (--phi-bound absolute): near null the same rule, its prior the
+  // default box's relative bound on the largest |phi| (what "phi +-15 %" allows at worst).
+  if (phi_absolute && (coverage->uncovered_near_null[0] || coverage->uncovered_near_null[1])) {
     double peak = 0.0;
     for (const auto* phi : {&m.flow.P.phi_kg_per_s, &m.flow.N.phi_kg_per_s})
       for (int i = 0; i <= 60; ++i) {

@@ -33,14 +33,15 @@ Coverage AssessCoverage(const model::Model& m, const std::vector<OperatingPoint>
                         const CoverageOptions& options, const std::string& operating_text);
 
 // Applied after DeriveBox: where a region is uncovered the box does not trust the fit's
-// extrapolation. Near null (any chamber): a non-zero phi_rel becomes max(factor x phi_rel, the
-// default box's phi_rel); with phi_rel 0 (the absolute bound), phi_abs_kg_per_s becomes
+// extrapolation. Near null (any chamber): phi_rel becomes max(factor x phi_rel, the default
+// box's phi_rel), or with `phi_absolute` (--phi-bound absolute) phi_abs_kg_per_s becomes
 // max(factor x phi_abs, the default box's phi_rel x the peak |phi| of `m` over [exhaust,
 // supply]); for |u| >= 0.05 u_max, psi_rel becomes max(factor x psi_rel, the
 // default box's psi_rel); relative bounds at most 0.95. Writes what it did into
 // coverage->widening.
 model::UncertaintyBox WidenForCoverage(const model::UncertaintyBox& box, const model::Model& m,
-                                       Coverage* coverage, const CoverageOptions& options);
+                                       bool phi_absolute, Coverage* coverage,
+                                       const CoverageOptions& options);
 
 // fit.coverage: the rule, the operating source, every visited region, the uncovered ones, the
 // widening and the suggestion.

@@ -170,7 +170,7 @@ namespace {
 // the box widened where they do not cover it. Without a usable closed loop: not assessed.
 void ApplyCoverage(IdentifyResult* r, const std::vector<PreparedLog>& prepared,
                    const std::vector<detail::BenchData>& bench, const model::Model& initial,
-                   const CoverageOptions& o) {
+                   const CoverageOptions& o, bool phi_absolute) {
   if (!o.enabled) return;
   const model::Trajectory t =
       o.trajectory ? *o.trajectory : model::PaperTrajectory(initial.geometry.stroke_m);
@@ -191,7 +191,7 @@ void ApplyCoverage(IdentifyResult* r, const std::vector<PreparedLog>& prepared,
     r->coverage.operating = std::string("not assessed: ") + e.what();
     return;
   }
-  r->box = detail::WidenForCoverage(r->box, r->model, &r->coverage, o);
+  r->box = detail::WidenForCoverage(r->box, r->model, phi_absolute, &r->coverage, o);
 }
 
 // One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
@@ -366,7 +366,8 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
   result.box = detail::DeriveBox(result.model, prepared, bench, masses, mass_std,
                                  result.parameters[ib].std_dev, result.parameters[ib + 1].std_dev,
                                  ee, u_max, options.phi_bound == PhiBound::kAbsolute);
-  ApplyCoverage(&result, prepared, bench, initial, options.coverage);
+  ApplyCoverage(&result, prepared, bench, initial, options.coverage,
+                options.phi_bound == PhiBound::kAbsolute);
   result.breakaway_ratio = detail::BreakawayRatio(result.model, prepared, masses);
   result.friction_rate = detail::DeriveFrictionRate(
       result.model, prepared, masses, result.breakaway_ratio * result.model.mechanics.dry_friction_N);

@@ -168,6 +168,17 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
   for (int c = 0; c < 2; ++c) {
     auto& pts = null_points[c];
     std::sort(pts.begin(), pts.end());
+    // One point per pressure (several near-null inputs or benches at one pressure: their mean),
+    // so that the second difference is along p, not across inputs.
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < pts.size();) {
+      std::size_t j = i;
+      double sum = 0.0;
+      for (; j < pts.size() && pts[j].first - pts[i].first < 1.0; ++j) sum += pts[j].second;
+      pts[kept++] = {pts[i].first, sum / static_cast<double>(j - i)};
+      i = j;
+    }
+    pts.resize(kept);
     for (std::size_t i = 1; i + 1 < pts.size(); ++i)
       interpolation_margin[c] = std::max(
           interpolation_margin[c], std::abs(pts[i + 1].second - 2.0 * pts[i].second + pts[i - 1].second) / 8.0);
@@ -185,7 +196,7 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
   // The leakage's error is an absolute bound (formats.md phi_abs_kg_per_s); no relative part is
   // claimed for it, since nothing in the data scales with phi.
   box.phi_rel = 0.0;
-  // Per chamber. A benched valve's leakage is measured where it is defined, static at u = 0: the
+  // Per chamber, then the larger of the two (the box has one). A benched valve's leakage is measured where it is defined, static at u = 0: the
   // bench points are few (one per pressure) and nearly exact, and their largest error (where a
   // 95 % quantile would drop the worst pressure) plus the interpolation margin is the bound. The
   // logs' near-null residual also carries what no static leakage represents (the spool's lag as
@@ -207,6 +218,11 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
         }
       }
       bound = std::max(bound, from_logs(pooled));
+      std::size_t windows = 0;
+      for (std::size_t k = 0; k < kBands; ++k) windows += log_phi[c * kBands + k].n;
+      // Nothing tells this chamber's leakage: not 0, but what the default box allows at worst
+      // (its relative phi bound on the peak |phi|).
+      if (windows < 10) bound = model::UncertaintyBox{}.phi_rel * phi_peak[c];
     }
     box.phi_abs_kg_per_s = std::max(box.phi_abs_kg_per_s, bound);
   }

@@ -1,6 +1,7 @@
 #include "arguments.hpp"
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <random>
@@ -100,7 +101,11 @@ std::size_t CountArg(const py::handle& value, const char* name, double lower, do
     throw py::type_error(std::string(name) + ": an integer, found " + py::repr(value).cast<std::string>());
   const py::int_ index = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
   if (!index) throw py::error_already_set();
-  const double v = index.cast<double>();
+  const double v = PyLong_AsDouble(index.ptr());  // beyond a double: +-inf is out of any range
+  if (v == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    CheckRange(name, INFINITY, lower, upper);
+  }
   CheckRange(name, v, lower, upper);
   return static_cast<std::size_t>(v);
 }

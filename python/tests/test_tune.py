@@ -34,6 +34,8 @@ class Tune(unittest.TestCase):
     def test_noise_joins_is_checked_before_any_work(self):
         with self.assertRaises(ValueError):
             pneumo.tune(data("identified_model.json"), box=data("identified_box.json"), noise_joins=5000)
+        with self.assertRaises(ValueError):  # beyond a double: out of range, not a crash
+            pneumo.tune(data("identified_model.json"), box=data("identified_box.json"), noise_joins=10**400)
         # A bool is an int to Python: True is not one join, nor 2.0 two; counts are integers.
         for key in ("noise_joins", "noise_draws", "budget", "runs"):
             for not_a_count in (True, 2.0, "2"):

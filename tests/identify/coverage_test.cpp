@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "coverage.hpp"
 #include "pneumo/identify/identify.hpp"
 #include "pneumo/rig/experiments.hpp"
 #include "pneumo/rig/rig_params.hpp"
@@ -29,6 +30,33 @@ bool NearNullFinding(const Coverage& c, int chamber) {
   for (const CoverageFinding& f : c.uncovered)
     if (f.chamber == chamber && f.input == InputBin::kNearNull) return true;
   return false;
+}
+
+// The widening follows the chosen bound, not the box's value: a relative phi bound of 0 (no
+// evidence) widens to the default box's 0.15 and claims no absolute part; the absolute one
+// widens phi_abs_kg_per_s to 0.15 x the peak |phi| (here phi = 1e-4 - 2e-5 p/bar on [1, 7] bar:
+// 8e-5 kg/s at 1 bar, -4e-5 at 7 bar, so the peak |phi| is 8e-5).
+TEST(Coverage, WideningFollowsTheChosenBound) {
+  model::Model m;
+  m.exhaust_pressure_Pa = 1e5;
+  m.supply_pressure_Pa = 7e5;
+  m.flow.P.phi_kg_per_s = m.flow.N.phi_kg_per_s = {1e-4, -2e-5};
+  model::UncertaintyBox box;
+  box.phi_rel = 0.0;
+  box.phi_abs_kg_per_s = 0.0;
+  for (const bool absolute : {false, true}) {
+    Coverage c;
+    c.uncovered_near_null[1] = true;
+    const model::UncertaintyBox out = detail::WidenForCoverage(box, m, absolute, &c, CoverageOptions{});
+    if (absolute) {
+      EXPECT_EQ(out.phi_rel, 0.0);
+      EXPECT_NEAR(out.phi_abs_kg_per_s, 0.15 * 8e-5, 1e-18);
+    } else {
+      EXPECT_EQ(out.phi_rel, 0.15);
+      EXPECT_EQ(out.phi_abs_kg_per_s, 0.0);
+    }
+    EXPECT_FALSE(c.widening.empty());
+  }
 }
 
 TEST(Coverage, NearNullUncoveredByLargeDitherIsReportedWidenedAndCoveredByHolds) {
@@ -99,6 +127,18 @@ TEST(Coverage, NearNullUncoveredByLargeDitherIsReportedWidenedAndCoveredByHolds)
   EXPECT_DOUBLE_EQ(abs_with.box.phi_abs_kg_per_s,
                    std::max(2.0 * abs_without.box.phi_abs_kg_per_s, model::UncertaintyBox{}.phi_rel * peak));
   EXPECT_EQ(with.box.phi_abs_kg_per_s, 0.0);  // the relative default claims no absolute part
+  // Chamber N has no bench and no near-null sample: its own bound is not 0 but the default box's
+  // 0.15 x its peak |phi| (the box's is the larger of the chambers').
+  double peak_N = 0.0;
+  for (int i = 0; i <= 60; ++i) {
+    const double p = abs_without.model.exhaust_pressure_Pa +
+                     (abs_without.model.supply_pressure_Pa - abs_without.model.exhaust_pressure_Pa) * i / 60.0;
+    double value = 0.0;
+    const auto& phi = abs_without.model.flow.N.phi_kg_per_s;
+    for (auto c = phi.rbegin(); c != phi.rend(); ++c) value = value * (p / 1e5) + *c;
+    peak_N = std::max(peak_N, std::abs(value));
+  }
+  EXPECT_GE(abs_without.box.phi_abs_kg_per_s, model::UncertaintyBox{}.phi_rel * peak_N * (1 - 1e-12));
   EXPECT_EQ(with.model.fit.at("coverage").at("uncovered_near_null"), nlohmann::json::array({"N"}));
 
   // The suggestion, run: its dither and hold, 30 s instead of its 60 to keep the test short.

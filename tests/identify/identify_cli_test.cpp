@@ -226,10 +226,12 @@ TEST(IdentifyCommand, PhiBoundAbsoluteWritesTheAbsoluteLeakageBound) {
       // itself (1.5 % of C_max: 0.11 g/s at the pressure ends on the bench files), and not 0.
       EXPECT_GT(box.phi_abs_kg_per_s, 0.0);
       EXPECT_LT(box.phi_abs_kg_per_s, 1e-4);
-      EXPECT_THAT(r.out, HasSubstr(" g/s (absolute)"));
+      EXPECT_THAT(r.out, HasSubstr(" phi 0.000 psi "));
+      EXPECT_THAT(r.out, ::testing::Not(HasSubstr("phi 0 g/s (absolute)")));
     } else {
       EXPECT_GT(box.phi_rel, 0.0);
       EXPECT_EQ(box.phi_abs_kg_per_s, 0.0);
+      EXPECT_THAT(r.out, HasSubstr("phi 0 g/s (absolute)"));
     }
   }
   const Output b = RunCommand(kPneumo + " identify " + args + " --phi-bound peak -o " +

@@ -142,12 +142,15 @@ void CheckRecovery(const RigCase& c, const char* tag) {
     EXPECT_GT(fraction, 0.90) << "box dry_friction_rel " << rel;
   }
 
-  // The box's leakage bound must hold the rig's true leakage q(0, p) at the visited pressures
-  // below supply: |phi(p) - q_rig(0, p)| <= phi_rel |phi(p)| + phi_abs on >= 90 % of 41 points
-  // per chamber (the bound is a 95 % envelope of the data's residuals, not a sup).
+  // The box's leakage bound (--phi-bound absolute, from the benches: their largest error plus
+  // the interpolation margin) must hold the rig's true leakage q(0, p) at every one of 41
+  // pressures the logs visit within the benches' range (1.1-6.9 bar):
+  // |phi(p) - q_rig(0, p)| <= phi_rel |phi(p)| + phi_abs.
   for (const rig::Chamber ch : {rig::Chamber::kP, rig::Chamber::kN}) {
     test::PressureRange range = test::VisitedPressures(c.logs, ch);
-    range.hi_Pa = std::min(range.hi_Pa, c.params.supply_pressure_Pa);
+    const rig::FlowBenchOptions bench;
+    range.lo_Pa = std::max(range.lo_Pa, bench.pressure_min_Pa);
+    range.hi_Pa = std::min(range.hi_Pa, bench.pressure_max_Pa);
     const auto& phi = (ch == rig::Chamber::kP ? r.model.flow.P : r.model.flow.N).phi_kg_per_s;
     int covered = 0;
     double worst = 0.0;
@@ -161,7 +164,7 @@ void CheckRecovery(const RigCase& c, const char* tag) {
     std::printf("[%s] leakage %c: box phi %.3f + %.3g g/s, worst error %.3g g/s, held on %d of 41\n",
                 tag, ch == rig::Chamber::kP ? 'P' : 'N', r.box.phi_rel, 1e3 * r.box.phi_abs_kg_per_s,
                 1e3 * worst, covered);
-    EXPECT_GE(covered, 37) << "phi bound of chamber " << (ch == rig::Chamber::kP ? 'P' : 'N');
+    EXPECT_EQ(covered, 41) << "phi bound of chamber " << (ch == rig::Chamber::kP ? 'P' : 'N');
   }
 
   // The data-derived friction rate must hold how fast the rig's own sliding friction changes along
@@ -224,39 +227,48 @@ TEST(IdentifyVirtualRig, RecoversALargerRigFromItsOwnDataWithAMassPriorThirtyPer
 // Without a flow bench the box comes from the logs alone, and must still hold the fit's real
 // flow error: at the pressures the logs visit (below supply) and |w| of 0.2, 0.5, 1 x u_max, the
 // rig's true static flow differs from the fitted one by at most phi_rel |phi| + phi_abs +
-// psi_rel |psi w| on at least 90 % of the points. (A box of zeros once came out here.)
+// psi_rel |psi w| on at least 90 % of the points (a box of zeros once came out here); and at
+// w = 0, where only the leakage bound counts, so does the absolute bound (--phi-bound absolute).
+// The relative default applies phi_rel to |phi(p)|, nothing where phi crosses zero: its share
+// at null is printed, not asserted (README, identify).
 TEST(IdentifyVirtualRig, BoxFromLogsAloneHoldsTheFitsFlowError) {
   const rig::RigParams params = rig::DefaultRigParams();
   const std::vector<NamedLog> logs = {test::RigTrackingLog(params, 17.0, 1.1, 15.0, 2),
                                       test::RigTrackingLog(params, 27.0, 0.9, 20.0, 1)};
   for (const PhiBound bound : {PhiBound::kAbsolute, PhiBound::kRelative}) {
-  IdentifyOptions options;
-  options.phi_bound = bound;
-  const IdentifyResult r = Identify(logs, test::PerturbedInitial(params), {}, options);
-  ASSERT_TRUE(r.ok()) << r.message;
-  std::size_t points = 0, covered = 0;
-  for (const rig::Chamber ch : {rig::Chamber::kP, rig::Chamber::kN}) {
-    const auto& fit = ch == rig::Chamber::kP ? r.model.flow.P : r.model.flow.N;
-    const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V,
-                                            fit.psi_neg_kg_per_s_V};
-    test::PressureRange range = test::VisitedPressures(logs, ch);
-    range.hi_Pa = std::min(range.hi_Pa, params.supply_pressure_Pa);
-    const double u_max = rig::ValveOf(params, ch).u_max_V;
-    for (double w_rel : {-1.0, -0.5, -0.2, 0.2, 0.5, 1.0})
-      for (int i = 0; i <= 20; ++i, ++points) {
-        const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 20.0, w = w_rel * u_max;
-        const double err = std::abs(model::MassFlow(f, w, p) - rig::ChamberMassFlow(params, ch, w, p));
-        const double allowed = r.box.phi_rel * std::abs(model::EvaluatePolynomial(f.phi, p)) +
-                               r.box.phi_abs_kg_per_s +
-                               r.box.psi_rel * std::abs(model::FlowGain(f, w, p) * w);
-        covered += err <= allowed ? 1 : 0;
-      }
-  }
-  const double fraction = static_cast<double>(covered) / static_cast<double>(points);
-  std::printf("[%s] box phi %.3f + %.3g g/s psi %.3f holds the fitted flow's error on %.1f %% of %zu "
-              "points\n", ToString(bound), r.box.phi_rel, 1e3 * r.box.phi_abs_kg_per_s, r.box.psi_rel,
-              100.0 * fraction, points);
-  EXPECT_GT(fraction, 0.90) << ToString(bound);
+    IdentifyOptions options;
+    options.phi_bound = bound;
+    const IdentifyResult r = Identify(logs, test::PerturbedInitial(params), {}, options);
+    ASSERT_TRUE(r.ok()) << r.message;
+    std::size_t points[2] = {0, 0}, covered[2] = {0, 0};  // [0]: |w| >= 0.2 u_max, [1]: w = 0
+    for (const rig::Chamber ch : {rig::Chamber::kP, rig::Chamber::kN}) {
+      const auto& fit = ch == rig::Chamber::kP ? r.model.flow.P : r.model.flow.N;
+      const model::FlowPolynomialsT<double> f{fit.phi_kg_per_s, fit.psi_pos_kg_per_s_V,
+                                              fit.psi_neg_kg_per_s_V};
+      test::PressureRange range = test::VisitedPressures(logs, ch);
+      range.hi_Pa = std::min(range.hi_Pa, params.supply_pressure_Pa);
+      const double u_max = rig::ValveOf(params, ch).u_max_V;
+      for (double w_rel : {-1.0, -0.5, -0.2, 0.0, 0.2, 0.5, 1.0})
+        for (int i = 0; i <= 20; ++i) {
+          const double p = range.lo_Pa + (range.hi_Pa - range.lo_Pa) * i / 20.0, w = w_rel * u_max;
+          const double err = std::abs(model::MassFlow(f, w, p) - rig::ChamberMassFlow(params, ch, w, p));
+          const double allowed = r.box.phi_rel * std::abs(model::EvaluatePolynomial(f.phi, p)) +
+                                 r.box.phi_abs_kg_per_s +
+                                 r.box.psi_rel * std::abs(model::FlowGain(f, w, p) * w);
+          const int k = w_rel == 0.0 ? 1 : 0;
+          ++points[k];
+          covered[k] += err <= allowed ? 1 : 0;
+        }
+    }
+    const double flow = static_cast<double>(covered[0]) / static_cast<double>(points[0]);
+    const double null = static_cast<double>(covered[1]) / static_cast<double>(points[1]);
+    std::printf("[%s] box phi %.3f + %.3g g/s psi %.3f holds the fitted flow's error on %.1f %% of %zu "
+                "points at |w| >= 0.2 u_max, %zu of %zu at w = 0\n", ToString(bound), r.box.phi_rel,
+                1e3 * r.box.phi_abs_kg_per_s, r.box.psi_rel, 100.0 * flow, points[0], covered[1], points[1]);
+    EXPECT_GT(flow, 0.90) << ToString(bound);
+    if (bound == PhiBound::kAbsolute) {
+      EXPECT_GT(null, 0.90);
+    }
   }
 }
 

@@ -248,8 +248,12 @@ TEST(TuneFalsify, NoiseReplicatesAreTheSetsPlantsUnderFreshNoise) {
   std::size_t left_out = 0;
   for (const validate::Sample& a : every.added) {
     bool joined_before = false;
-    for (const validate::Sample& b : joined.added)
-      joined_before |= a.sensor_seed == b.sensor_seed && a.perturbation.mass == b.perturbation.mass;
+    for (const validate::Sample& b : joined.added) {
+      const model::Perturbation &x = a.perturbation, &y = b.perturbation;
+      joined_before |= a.sensor_seed == b.sensor_seed && x.mass == y.mass && x.viscous == y.viscous &&
+                       x.dry_friction == y.dry_friction && x.phi_P == y.phi_P && x.phi_N == y.phi_N &&
+                       x.psi_P == y.psi_P && x.psi_N == y.psi_N;
+    }
     if (joined_before) continue;
     ++left_out;
     EXPECT_GT(error(a), *o.spec.rules[0].max);
