@@ -6,13 +6,12 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <span>
 #include <sstream>
 #include <utility>
 
-#include "pneumo/model/actuator.hpp"
 #include "pneumo/model/law.hpp"
 #include "pneumo/model/model_plant.hpp"
+#include "uncertainty.hpp"
 
 namespace pneumo::identify {
 
@@ -271,12 +270,7 @@ model::UncertaintyBox WidenForCoverage(const model::UncertaintyBox& box, const m
   // The leakage's absolute bound (--phi-bound absolute): near null the same rule, its prior the
   // default box's relative bound on the largest |phi| (what "phi +-15 %" allows at worst).
   if (phi_absolute && (coverage->uncovered_near_null[0] || coverage->uncovered_near_null[1])) {
-    double peak = 0.0;
-    for (const auto* phi : {&m.flow.P.phi_kg_per_s, &m.flow.N.phi_kg_per_s})
-      for (int i = 0; i <= 60; ++i) {
-        const double p = m.exhaust_pressure_Pa + (m.supply_pressure_Pa - m.exhaust_pressure_Pa) * i / 60.0;
-        peak = std::max(peak, std::abs(model::EvaluatePolynomial(std::span<const double>(*phi), p)));
-      }
+    const double peak = std::max(PeakAbsPhi(m, 0), PeakAbsPhi(m, 1));
     const double before = out.phi_abs_kg_per_s;
     out.phi_abs_kg_per_s = std::max({before, options.widen_factor * before, prior.phi_rel * peak});
     s << (s.tellp() > 0 ? "; " : "") << "phi_abs " << Number(1e3 * before) << " g/s"

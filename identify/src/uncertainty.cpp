@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <utility>
 
 #include "pneumo/model/actuator.hpp"
@@ -13,6 +14,16 @@ namespace {
 double Finite(double x) { return std::isfinite(x) ? x : 0.0; }
 
 }  // namespace
+
+double PeakAbsPhi(const model::Model& m, int chamber) {
+  const auto& phi = chamber == 0 ? m.flow.P.phi_kg_per_s : m.flow.N.phi_kg_per_s;
+  double peak = 0.0;
+  for (int i = 0; i <= 60; ++i) {
+    const double p = m.exhaust_pressure_Pa + (m.supply_pressure_Pa - m.exhaust_pressure_Pa) * i / 60.0;
+    peak = std::max(peak, std::abs(model::EvaluatePolynomial(std::span<const double>(phi), p)));
+  }
+  return peak;
+}
 
 model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<PreparedLog>& logs,
                                 const std::vector<BenchData>& bench,
@@ -64,15 +75,7 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
   const model::ActuatorParams<double> a = model::ParamsOf(m);
   const double krT = m.gas.polytropic_k * m.gas.r_J_per_kg_K * m.gas.temperature_K;
   std::vector<double> phi_abs[2], phi_rel, psi_rel;
-  double phi_peak[2] = {0.0, 0.0};  // for the relative bound: its error is taken against the peak
-  for (int c = 0; c < 2; ++c) {
-    const auto& f = c == 0 ? a.flow_P : a.flow_N;
-    for (int i = 0; i <= 60; ++i) {
-      const double p = m.exhaust_pressure_Pa +
-                       (m.supply_pressure_Pa - m.exhaust_pressure_Pa) * i / 60.0;
-      phi_peak[c] = std::max(phi_peak[c], std::abs(model::EvaluatePolynomial(f.phi, p)));
-    }
-  }
+  const double phi_peak[2] = {PeakAbsPhi(m, 0), PeakAbsPhi(m, 1)};  // the relative bound's scale
   // A residual r of the flow at input w is charged to psi when |w| >= 0.2 u_max (relative to
   // |psi w|), to phi when |w| < 0.05 u_max (in kg/s: phi crosses zero, so an error relative to
   // phi itself means nothing near its root); in between it says nothing about either alone. Bench points are
@@ -196,11 +199,12 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
   // The leakage's error is an absolute bound (formats.md phi_abs_kg_per_s); no relative part is
   // claimed for it, since nothing in the data scales with phi.
   box.phi_rel = 0.0;
-  // Per chamber, then the larger of the two (the box has one). A benched valve's leakage is measured where it is defined, static at u = 0: the
-  // bench points are few (one per pressure) and nearly exact, and their largest error (where a
-  // 95 % quantile would drop the worst pressure) plus the interpolation margin is the bound. The
-  // logs' near-null residual also carries what no static leakage represents (the spool's lag as
-  // u crosses null, the pressure rate's filtering), so it bounds phi only where no bench does.
+  // Per chamber, then the larger of the two (the box has one). A benched valve's leakage is
+  // measured where it is defined, static at u = 0: the bench points are few (one per pressure)
+  // and nearly exact, and their largest error (where a 95 % quantile would drop the worst
+  // pressure) plus the interpolation margin is the bound. The logs' near-null residual also
+  // carries what no static leakage represents (the spool's lag as u crosses null, the pressure
+  // rate's filtering), so it bounds phi only where no bench does.
   box.phi_abs_kg_per_s = 0.0;
   for (int c = 0; c < 2; ++c) {
     double bound = 0.0;
@@ -209,8 +213,10 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
     } else {
       // A band's noise-corrected RMS is itself noisy: bands of fewer than 100 windows join the pool.
       Moments pooled;
+      std::size_t windows = 0;
       for (std::size_t k = 0; k < kBands; ++k) {
         const Moments& band = log_phi[c * kBands + k];
+        windows += band.n;
         if (band.n >= 100) {
           bound = std::max(bound, from_logs(band));
         } else {
@@ -218,8 +224,6 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
         }
       }
       bound = std::max(bound, from_logs(pooled));
-      std::size_t windows = 0;
-      for (std::size_t k = 0; k < kBands; ++k) windows += log_phi[c * kBands + k].n;
       // Nothing tells this chamber's leakage: not 0, but what the default box allows at worst
       // (its relative phi bound on the peak |phi|).
       if (windows < 10) bound = model::UncertaintyBox{}.phi_rel * phi_peak[c];

@@ -24,6 +24,10 @@ model::UncertaintyBox DeriveBox(const model::Model& m, const std::vector<Prepare
                                 double dry_std, const EquationErrorResult& ee, double u_max_V,
                                 bool phi_absolute);
 
+// The largest |phi| of chamber `chamber` (0: P, 1: N) over 61 pressures on [exhaust, supply]:
+// the scale of the relative leakage bound and the default box's worst leakage error.
+double PeakAbsPhi(const model::Model& m, int chamber);
+
 // While the carriage is stuck the friction holds the whole drive, S_P p_P - S_N p_N - F_ext
 // - b v - M a, up to the breakaway force. The 99 % quantile of that force (averaged over 5 stuck
 // intervals) over the Coulomb level m.mechanics.dry_friction_N, at least 1.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -24,6 +25,19 @@ std::size_t NearNullSamples(const model::RigLog& log, double limit_V) {
   std::size_t n = 0;
   for (double u : log.u_V) n += std::abs(u) < limit_V;
   return n;
+}
+
+// The peak |phi| of one chamber's fitted leakage over [exhaust, supply] (61 points), by Horner in
+// p / 1 bar: computed here, not by identify.
+double PeakLeakage(const model::Model& m, const std::vector<double>& phi) {
+  double peak = 0.0;
+  for (int i = 0; i <= 60; ++i) {
+    const double p = m.exhaust_pressure_Pa + (m.supply_pressure_Pa - m.exhaust_pressure_Pa) * i / 60.0;
+    double value = 0.0;
+    for (auto c = phi.rbegin(); c != phi.rend(); ++c) value = value * (p / 1e5) + *c;
+    peak = std::max(peak, std::abs(value));
+  }
+  return peak;
 }
 
 bool NearNullFinding(const Coverage& c, int chamber) {
@@ -112,15 +126,8 @@ TEST(Coverage, NearNullUncoveredByLargeDitherIsReportedWidenedAndCoveredByHolds)
   const IdentifyResult abs_without = Identify(logs, initial, flows, absolute_off);
   const IdentifyResult abs_with = Identify(logs, initial, flows, absolute);
   ASSERT_TRUE(abs_with.ok() && abs_without.ok()) << abs_with.message << abs_without.message;
-  double peak = 0.0;
-  for (const auto* phi : {&abs_with.model.flow.P.phi_kg_per_s, &abs_with.model.flow.N.phi_kg_per_s})
-    for (int i = 0; i <= 60; ++i) {
-      const double p = abs_with.model.exhaust_pressure_Pa +
-                       (abs_with.model.supply_pressure_Pa - abs_with.model.exhaust_pressure_Pa) * i / 60.0;
-      double value = 0.0;  // Horner in p / 1 bar
-      for (auto c = phi->rbegin(); c != phi->rend(); ++c) value = value * (p / 1e5) + *c;
-      peak = std::max(peak, std::abs(value));
-    }
+  const double peak = std::max(PeakLeakage(abs_with.model, abs_with.model.flow.P.phi_kg_per_s),
+                               PeakLeakage(abs_with.model, abs_with.model.flow.N.phi_kg_per_s));
   EXPECT_EQ(abs_without.box.phi_rel, 0.0);
   EXPECT_EQ(abs_with.box.phi_rel, 0.0);
   EXPECT_GT(abs_without.box.phi_abs_kg_per_s, 0.0);
@@ -129,15 +136,7 @@ TEST(Coverage, NearNullUncoveredByLargeDitherIsReportedWidenedAndCoveredByHolds)
   EXPECT_EQ(with.box.phi_abs_kg_per_s, 0.0);  // the relative default claims no absolute part
   // Chamber N has no bench and no near-null sample: its own bound is not 0 but the default box's
   // 0.15 x its peak |phi| (the box's is the larger of the chambers').
-  double peak_N = 0.0;
-  for (int i = 0; i <= 60; ++i) {
-    const double p = abs_without.model.exhaust_pressure_Pa +
-                     (abs_without.model.supply_pressure_Pa - abs_without.model.exhaust_pressure_Pa) * i / 60.0;
-    double value = 0.0;
-    const auto& phi = abs_without.model.flow.N.phi_kg_per_s;
-    for (auto c = phi.rbegin(); c != phi.rend(); ++c) value = value * (p / 1e5) + *c;
-    peak_N = std::max(peak_N, std::abs(value));
-  }
+  const double peak_N = PeakLeakage(abs_without.model, abs_without.model.flow.N.phi_kg_per_s);
   EXPECT_GE(abs_without.box.phi_abs_kg_per_s, model::UncertaintyBox{}.phi_rel * peak_N * (1 - 1e-12));
   EXPECT_EQ(with.model.fit.at("coverage").at("uncovered_near_null"), nlohmann::json::array({"N"}));
 

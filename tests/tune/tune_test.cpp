@@ -31,6 +31,24 @@ validate::Spec TrackingSpec() {
   return spec;
 }
 
+// A search and falsifier small enough for the sanitizer builds.
+TuneOptions CheapOptions() {
+  TuneOptions o;
+  o.spec = TrackingSpec();
+  o.lhs_scenarios = 2;
+  o.threads = 2;
+  o.global_evaluations = 7;
+  o.local_evaluations = 3;
+  o.falsify_budget = 8;
+  o.falsify_batch = 4;
+  return o;
+}
+
+bool SamePlant(const model::Perturbation& x, const model::Perturbation& y) {
+  return x.mass == y.mass && x.viscous == y.viscous && x.dry_friction == y.dry_friction &&
+         x.phi_P == y.phi_P && x.phi_N == y.phi_N && x.psi_P == y.psi_P && x.psi_N == y.psi_N;
+}
+
 TEST(TuneEvaluate, IsTheWorstExcessOverTheSetForAnyThreadCount) {
   const validate::Scenario base = ShortScenario();
   const auto set = InitialScenarios(base.box, 3, 7);
@@ -58,14 +76,7 @@ TEST(TuneEvaluate, IsTheWorstExcessOverTheSetForAnyThreadCount) {
 
 TEST(Tune, StaysInItsBoundsAndBudgetAndReportsTheObjectiveOfItsGains) {
   const validate::Scenario base = ShortScenario();
-  TuneOptions o;
-  o.spec = TrackingSpec();
-  o.lhs_scenarios = 2;
-  o.threads = 2;
-  o.global_evaluations = 7;
-  o.local_evaluations = 3;
-  o.falsify_budget = 8;
-  o.falsify_batch = 4;
+  TuneOptions o = CheapOptions();
   o.max_rounds = 2;
   o.noise_draws_per_plant = 2;
   const std::size_t set = (1 + validate::kCornerCount + 2) * 2;
@@ -95,15 +106,8 @@ TEST(Tune, StaysInItsBoundsAndBudgetAndReportsTheObjectiveOfItsGains) {
 // every round's joins (plants and draws); what Tune reports is its gains' J on that set.
 TEST(Tune, NoiseDrawsThatBreakTheSpecJoinTheSet) {
   const validate::Scenario base = ShortScenario();
-  TuneOptions o;
-  o.spec = TrackingSpec();
+  TuneOptions o = CheapOptions();
   o.spec.rules[0].max = 0.0003;  // 0.3 mm: some draws break it every round, more than joins allow
-  o.lhs_scenarios = 2;
-  o.threads = 2;
-  o.global_evaluations = 7;
-  o.local_evaluations = 3;
-  o.falsify_budget = 8;
-  o.falsify_batch = 4;
   o.max_rounds = 3;
   o.noise_joins = 2;
   const std::size_t initial = 1 + validate::kCornerCount + 2;
@@ -231,10 +235,7 @@ TEST(TuneFalsify, NoiseReplicatesAreTheSetsPlantsUnderFreshNoise) {
     previous = e;
     bool plant_of_the_set = false, seed_of_the_set = false;
     for (const auto& p : set) {
-      const model::Perturbation &x = p.perturbation, &y = a.perturbation;
-      plant_of_the_set |= x.mass == y.mass && x.viscous == y.viscous &&
-                          x.dry_friction == y.dry_friction && x.phi_P == y.phi_P &&
-                          x.phi_N == y.phi_N && x.psi_P == y.psi_P && x.psi_N == y.psi_N;
+      plant_of_the_set |= SamePlant(p.perturbation, a.perturbation);
       seed_of_the_set |= p.sensor_seed == a.sensor_seed;
     }
     EXPECT_TRUE(plant_of_the_set);
@@ -248,12 +249,8 @@ TEST(TuneFalsify, NoiseReplicatesAreTheSetsPlantsUnderFreshNoise) {
   std::size_t left_out = 0;
   for (const validate::Sample& a : every.added) {
     bool joined_before = false;
-    for (const validate::Sample& b : joined.added) {
-      const model::Perturbation &x = a.perturbation, &y = b.perturbation;
-      joined_before |= a.sensor_seed == b.sensor_seed && x.mass == y.mass && x.viscous == y.viscous &&
-                       x.dry_friction == y.dry_friction && x.phi_P == y.phi_P && x.phi_N == y.phi_N &&
-                       x.psi_P == y.psi_P && x.psi_N == y.psi_N;
-    }
+    for (const validate::Sample& b : joined.added)
+      joined_before |= a.sensor_seed == b.sensor_seed && SamePlant(a.perturbation, b.perturbation);
     if (joined_before) continue;
     ++left_out;
     EXPECT_GT(error(a), *o.spec.rules[0].max);
