@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -23,5 +24,10 @@ Command AddTuneCommand(CLI::App* app);
 Command AddKeygenCommand(CLI::App* app);
 Command AddSignCommand(CLI::App* app);
 Command AddVerifyCommand(CLI::App* app);
+
+// identify's model options, defined once for identify and the pipeline: --dead-volumes,
+// --phi-bound, --valve-lag-ms. Returns --dead-volumes (identify's --free-dead-volumes excludes it).
+CLI::Option* AddIdentifyModelOptions(CLI::App* cmd, std::string* dead_volumes, std::string* phi_bound,
+                                     std::string* valve_lag_ms);
 
 }  // namespace pneumo::apps

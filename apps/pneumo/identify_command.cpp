@@ -217,6 +217,26 @@ int RunIdentify(const IdentifyArgs& args) {
 }
 
 
+CLI::Option* AddIdentifyModelOptions(CLI::App* cmd, std::string* dead_volumes, std::string* phi_bound,
+                                     std::string* valve_lag_ms) {
+  CLI::Option* volumes = cmd->add_option(
+      "--dead-volumes", *dead_volumes,
+      "fixed: at the initial model's values; auto: estimated when the data determine them "
+      "(relative sd < 10 %), else fixed, saying why; free: estimated")
+      ->check(CLI::IsMember({"auto", "free", "fixed"}))
+      ->capture_default_str();
+  cmd->add_option("--phi-bound", *phi_bound,
+                  "the box's leakage bound: relative (phi_rel, against the peak |phi|) or absolute "
+                  "(phi_abs_kg_per_s: the bench's leakage error, the logs' where no bench)")
+      ->check(CLI::IsMember({"relative", "absolute"}))
+      ->capture_default_str();
+  cmd->add_option("--valve-lag-ms", *valve_lag_ms,
+                  "first-order lag of the valves' spools [ms] that u goes through before the "
+                  "static flow functions, or auto: estimated from the logs (0-6.5 ms)")
+      ->capture_default_str();
+  return volumes;
+}
+
 Command AddIdentifyCommand(CLI::App* app) {
   auto args = std::make_shared<IdentifyArgs>();
   CLI::App* cmd = app->add_subcommand(
@@ -237,21 +257,8 @@ Command AddIdentifyCommand(CLI::App* app) {
       ->check(CLI::ExistingFile)->default_str("");
   cmd->add_option("--validate-on", args->validate_on, "held-out pneumo.log/1 files")
       ->check(CLI::ExistingFile)->default_str("");
-  auto* volumes = cmd->add_option(
-      "--dead-volumes", args->dead_volumes,
-      "fixed: at the initial model's values; auto: estimated when the data determine them "
-      "(relative sd < 10 %), else fixed, saying why; free: estimated")
-      ->check(CLI::IsMember({"auto", "free", "fixed"}))
-      ->capture_default_str();
-  cmd->add_option("--phi-bound", args->phi_bound,
-                  "the box's leakage bound: relative (phi_rel, against the peak |phi|) or absolute "
-                  "(phi_abs_kg_per_s: the bench's leakage error, the logs' where no bench)")
-      ->check(CLI::IsMember({"relative", "absolute"}))
-      ->capture_default_str();
-  cmd->add_option("--valve-lag-ms", args->valve_lag_ms,
-                  "first-order lag of the valves' spools [ms] that u goes through before the "
-                  "static flow functions, or auto: estimated from the logs (0-6.5 ms)")
-      ->capture_default_str();
+  CLI::Option* volumes =
+      AddIdentifyModelOptions(cmd, &args->dead_volumes, &args->phi_bound, &args->valve_lag_ms);
   cmd->add_option("--valve-prior", args->valve_prior_rel,
                   "with one valve benched: the other chamber's flows tied to its bench within this "
                   "relative difference (valves of one type), e.g. 0.05; 0: from the logs alone")

@@ -304,12 +304,7 @@ Command AddPipelineCommand(CLI::App* app) {
       ->check(CLI::Range(std::size_t{1}, std::size_t{64}))->capture_default_str();
   cmd->add_option("--noise-joins", a->noise_joins, "tune's --noise-joins")
       ->check(NotNegative())->check(CLI::Range(std::size_t{0}, std::size_t{1000}))->capture_default_str();
-  cmd->add_option("--dead-volumes", a->dead_volumes, "identify's --dead-volumes")
-      ->check(CLI::IsMember({"fixed", "auto", "free"}))->capture_default_str();
-  cmd->add_option("--phi-bound", a->phi_bound, "identify's --phi-bound")
-      ->check(CLI::IsMember({"relative", "absolute"}))->capture_default_str();
-  cmd->add_option("--valve-lag-ms", a->valve_lag_ms,
-                  "identify's --valve-lag-ms: the valves' spool lag [ms], or auto")->capture_default_str();
+  AddIdentifyModelOptions(cmd, &a->dead_volumes, &a->phi_bound, &a->valve_lag_ms);  // identify's
   cmd->add_option("--seed", a->seed, "Monte Carlo seed")->check(NotNegative());
   cmd->add_option("--threads", a->threads,
                   "threads of every step (0: all cores; default: each step's own, 2 for identify and "

@@ -105,6 +105,9 @@ TEST(CliConvention, HelpShowsTheDefaults) {
       {kPneumo + " tune --help", "--domain TEXT:{paper,tube}=tube"},
       {kPneumo + " pipeline --help", "--domain TEXT:{paper,tube}=tube"},
       {kPneumo + " pipeline --help", "--budget UINT:NOT NEGATIVE:UINT in [1 - 100000000]=60000"},
+      // identify's own options, one definition: the same choices and defaults as identify's
+      {kPneumo + " pipeline --help", "--dead-volumes TEXT:{auto,free,fixed}=fixed"},
+      {kPneumo + " pipeline --help", "--phi-bound TEXT:{relative,absolute}=relative"},
       {kPneumo + " validate --help", "--runs UINT:NOT NEGATIVE:UINT in [0 - 10000000]=1000"},
       {kPneumo + " validate --help", "--sampling TEXT:{lhs,uniform}=lhs"},
       {kPneumo + " simulate --help", "--plant TEXT:{model,rig}=model"},
