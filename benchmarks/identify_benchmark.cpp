@@ -75,6 +75,11 @@ void BM_IdentifyTwoLogsOneBenchedValve(benchmark::State& state) {
   const model::Model initial = rig::NominalModelOf(params);
   identify::IdentifyOptions options;
   options.num_threads = static_cast<int>(state.range(0));
+  // Arg 1: the valves' lag fitted with the model (--valve-lag-ms fit; the rig's spools: 2 ms).
+  if (state.range(1) == 1) {
+    options.estimate_valve_lag = true;
+    options.valve_lag_estimate = identify::ValveLagEstimate::kJoint;
+  }
   identify::IdentifyResult r;
   for (auto _ : state) {
     r = identify::Identify(logs, initial, flows, options);
@@ -85,10 +90,13 @@ void BM_IdentifyTwoLogsOneBenchedValve(benchmark::State& state) {
   state.counters["solve_s"] = r.solve_time_s;
   state.counters["flow_degree"] = r.flow_degree;
   state.counters["ok"] = r.ok() ? 1.0 : 0.0;
+  state.counters["valve_lag_ms"] = 1e3 * r.valve_lag_s;
 }
 BENCHMARK(BM_IdentifyTwoLogsOneBenchedValve)
-    ->Arg(1)
-    ->Arg(2)
+    ->ArgNames({"threads", "fit_lag"})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({2, 1})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->UseRealTime();

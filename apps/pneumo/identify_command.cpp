@@ -1,5 +1,6 @@
 // pneumo identify: fit the model (eq. 1-4) to rig logs; writes pneumo.model/1 with fit and
 // provenance blocks, optionally a data-derived pneumo.box/1 and gnuplot plots.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -75,8 +76,10 @@ void CheckIdentifyOutputs(const IdentifyArgs& args) {
 }
 
 void SetValveLag(const std::string& text, identify::IdentifyOptions* options) {
-  if (text == "auto") {
+  if (text == "auto" || text == "fit") {
     options->estimate_valve_lag = true;
+    options->valve_lag_estimate =
+        text == "fit" ? identify::ValveLagEstimate::kJoint : identify::ValveLagEstimate::kScan;
     return;
   }
   std::size_t used = 0;
@@ -87,7 +90,7 @@ void SetValveLag(const std::string& text, identify::IdentifyOptions* options) {
   }
   if (used != text.size() || !(lag_ms >= 0.0 && lag_ms <= 100.0))
     throw CLI::ValidationError("--valve-lag-ms",
-                               "'" + text + "' is neither a lag in [0, 100] ms nor auto");
+                               "'" + text + "' is neither a lag in [0, 100] ms nor auto or fit");
   options->valve_lag_s = 1e-3 * lag_ms;
 }
 
@@ -182,7 +185,13 @@ int RunIdentify(const IdentifyArgs& args) {
                 "(fit.breakaway_friction_N; validation's model plant breaks loose there)\n",
                 result.breakaway_ratio * m.mechanics.dry_friction_N, result.breakaway_ratio);
     if (!result.valve_prior_note.empty()) std::printf("valve prior: %s\n", result.valve_prior_note.c_str());
-    if (result.valve_lag_estimated) {
+    const auto lag_fitted = std::find_if(result.parameters.begin(), result.parameters.end(),
+                                         [](const auto& p) { return p.name == "valve_lag_ms"; });
+    if (result.valve_lag_estimated && lag_fitted != result.parameters.end()) {
+      std::printf("valve lag: %.3g ms, fitted with the model (sd %.2g ms)%s\n", 1e3 * result.valve_lag_s,
+                  lag_fitted->std_dev,
+                  result.valve_lag_at_range_end ? "; at the fit's bound, the lag may be longer" : "");
+    } else if (result.valve_lag_estimated) {
       std::printf("valve lag: %.3g ms, estimated (the logs' simulated-pressure fit by lag:",
                   1e3 * result.valve_lag_s);
       for (const auto& [lag_s, fit] : result.valve_lag_scores)
@@ -232,7 +241,8 @@ CLI::Option* AddIdentifyModelOptions(CLI::App* cmd, std::string* dead_volumes, s
       ->capture_default_str();
   cmd->add_option("--valve-lag-ms", *valve_lag_ms,
                   "first-order lag of the valves' spools [ms] that u goes through before the "
-                  "static flow functions, or auto: estimated from the logs (0-6.5 ms)")
+                  "static flow functions; auto: estimated from the logs by a scan of fits (0-6.5 "
+                  "ms); fit: fitted with the model, one parameter more (0-20 ms)")
       ->capture_default_str();
   return volumes;
 }

@@ -196,9 +196,14 @@ void ApplyCoverage(IdentifyResult* r, const std::vector<PreparedLog>& prepared,
 
 // One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
 IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Model& initial,
-                            const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
+                            const std::vector<NamedFlow>& flows, const IdentifyOptions& asked,
                             const std::vector<NamedLog>& validation_logs) {
-  const bool free_volumes = options.dead_volumes == DeadVolumes::kFree;
+  const bool free_volumes = asked.dead_volumes == DeadVolumes::kFree;
+  const bool fit_lag = detail::FitsValveLag(asked);
+  // A fitted lag starts at the one given, else at a servovalve's typical 2 ms; the equation
+  // error runs on u through it.
+  IdentifyOptions options = asked;
+  if (fit_lag && !(options.valve_lag_s > 0.0)) options.valve_lag_s = 2e-3;
   PNEUMO_THROW_UNLESS(options.flow_degree >= 0 && options.flow_degree <= 5,
                       "IdentifyOptions: flow_degree in 0..5");
   PNEUMO_THROW_UNLESS(options.max_flow_degree >= 1 && options.max_flow_degree <= 5,
@@ -282,7 +287,9 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
                   benched[0] ? 'N' : 'P', benched[0] ? 'P' : 'N', 100.0 * options.valve_prior_rel);
     result.valve_prior_note = note;
   }
-  detail::OutputErrorFit fit(prepared, bench, initial, scaling, ee.parameters, options);
+  detail::Parameters start = ee.parameters;
+  start.valve_lag_ms = 1e3 * options.valve_lag_s;
+  detail::OutputErrorFit fit(prepared, bench, initial, scaling, start, options);
   const detail::SolveReport report = fit.Solve();
   result.iterations = report.iterations;
   result.initial_cost = report.initial_cost;
@@ -297,7 +304,7 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
   // 3. Statistics.
   const detail::Statistics st = fit.ComputeStatistics();
   result.condition_number = st.condition_number;
-  const auto names = detail::ParameterNames(ee.degree, free_volumes, log_names);
+  const auto names = detail::ParameterNames(ee.degree, free_volumes, fit_lag, log_names);
   std::vector<double> values{P.k};
   std::vector<double> to_si{1.0};
   const int n = ee.degree + 1;
@@ -313,6 +320,10 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
     to_si.push_back(g.area_P_m2 * g.stroke_m);
     values.push_back(result.model.geometry.dead_volume_N_m3);
     to_si.push_back(g.area_N_m2 * g.stroke_m);
+  }
+  if (fit_lag) {
+    values.push_back(P.valve_lag_ms);
+    to_si.push_back(1.0);
   }
   values.push_back(result.model.mechanics.viscous_N_s_per_m);
   to_si.push_back(scaling.force_scale_N / scaling.velocity_scale_m_s);
@@ -350,7 +361,16 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
     result.weak_directions.push_back(std::move(w));
   }
 
-  // 4. Fit figures, the box.
+  // 4. Fit figures, the box: u through the fitted lag from here on.
+  if (fit_lag) {
+    result.valve_lag_s = 1e-3 * P.valve_lag_ms;
+    result.valve_lag_estimated = true;
+    result.valve_lag_at_range_end = P.valve_lag_ms >= detail::kLargestValveLagMs - 1e-6;
+    options.valve_lag_s = result.valve_lag_s;
+    options.estimate_valve_lag = false;
+    // In place: the fit, whose residuals point at these logs, is not evaluated after step 3.
+    for (std::size_t l = 0; l < logs.size(); ++l) prepared[l] = detail::Prepare(logs[l], initial, options);
+  }
   std::vector<double> masses, mass_std;
   const std::size_t first_mass = names.size() - prepared.size();
   for (std::size_t l = 0; l < logs.size(); ++l) {
@@ -423,7 +443,8 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
         {"sliding_velocity_fraction", options.sliding_velocity_fraction},
         {"flow_bench_rel_sigma", options.flow_bench_rel_sigma},
         {"valve_prior_rel", options.valve_prior_rel},
-        {"valve_lag_s", options.valve_lag_s}, {"estimate_valve_lag", options.estimate_valve_lag},
+        {"valve_lag_s", asked.valve_lag_s}, {"estimate_valve_lag", asked.estimate_valve_lag},
+        {"valve_lag_estimate", asked.valve_lag_estimate == ValveLagEstimate::kJoint ? "joint" : "scan"},
         {"max_iterations", options.max_iterations},
         {"function_tolerance", options.function_tolerance},
         {"prediction_horizon_s", options.prediction_horizon_s}}}};
@@ -530,7 +551,7 @@ IdentifyResult IdentifyEstimatingLag(const std::vector<NamedLog>& logs,
 IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& initial,
                         const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
                         const std::vector<NamedLog>& validation_logs) {
-  if (options.estimate_valve_lag)
+  if (options.estimate_valve_lag && options.valve_lag_estimate == ValveLagEstimate::kScan)
     return IdentifyEstimatingLag(logs, initial, flows, options, validation_logs);
   PNEUMO_THROW_UNLESS(options.dead_volume_max_rel_sd > 0.0,
                       "IdentifyOptions: dead_volume_max_rel_sd must be positive");

@@ -28,6 +28,7 @@ constexpr double kSlopeTolerance = 0.05;
 std::vector<double*> OutputErrorFit::Impl::SharedBlocks() {
   std::vector<double*> b{&params.k, params.flow[0].data(), params.flow[1].data()};
   if ((options.dead_volumes == DeadVolumes::kFree)) b.push_back(params.dead_volume);
+  if (FitsValveLag(options)) b.push_back(&params.valve_lag_ms);
   b.push_back(params.mechanics);
   for (double& m : params.mass) b.push_back(&m);
   return b;
@@ -37,6 +38,7 @@ std::vector<int> OutputErrorFit::Impl::SharedSizes() const {
   const int f = 3 * (scaling.degree + 1);
   std::vector<int> s{1, f, f};
   if ((options.dead_volumes == DeadVolumes::kFree)) s.push_back(2);
+  if (FitsValveLag(options)) s.push_back(1);
   s.push_back(2);
   for (std::size_t l = 0; l < params.mass.size(); ++l) s.push_back(1);
   return s;
@@ -130,6 +132,13 @@ OutputErrorFit::OutputErrorFit(const std::vector<PreparedLog>& logs,
                              nullptr, &P.mass[l]);
   }
 
+  const bool fit_lag = FitsValveLag(options);
+  if (fit_lag) {
+    problem.AddParameterBlock(&P.valve_lag_ms, 1);
+    problem.SetParameterLowerBound(&P.valve_lag_ms, 0, 0.0);
+    problem.SetParameterUpperBound(&P.valve_lag_ms, 0, kLargestValveLagMs);
+  }
+
   // Start states from the (smoothed) measurements.
   im.states.resize(im.segments.size());
   for (std::size_t j = 0; j < im.segments.size(); ++j) {
@@ -154,6 +163,7 @@ OutputErrorFit::OutputErrorFit(const std::vector<PreparedLog>& logs,
                                     &im.substeps[seg.log], options.huber_threshold,
                                     kContinuityWeight, log.mass_prior_kg,
                                     log.measured_velocity_used};
+    if (fit_lag) functor->raw_u = &log.raw_u;
     im.segment_costs.push_back(functor);
     std::vector<double*> blocks{im.states[j].data(), &P.k, P.flow[0].data(), P.flow[1].data(),
                                 P.dead_volume};
@@ -167,6 +177,10 @@ OutputErrorFit::OutputErrorFit(const std::vector<PreparedLog>& logs,
     if (next_size > 0) {
       sizes.push_back(im.segments[seg.next].state_size());
       blocks.push_back(im.states[seg.next].data());
+    }
+    if (fit_lag) {
+      sizes.push_back(1);
+      blocks.push_back(&P.valve_lag_ms);
     }
     // Analytic sensitivities: autodiff of the RK4 steps costs about ten times as much; it stays
     // available (`autodiff_segments`) as the reference. Either cost owns the functor.
@@ -237,6 +251,7 @@ std::vector<ChannelScales> ResidualScales(OutputErrorFit::Impl& im) {
       blocks.push_back(&im.params.mass[plain.seg.log]);
     }
     if (plain.next_size > 0) blocks.push_back(im.states[plain.seg.next].data());
+    if (plain.raw_u != nullptr) blocks.push_back(&im.params.valve_lag_ms);
     res.assign(plain.num_residuals(), 0.0);
     plain(blocks.data(), res.data());
     const int per = plain.residuals_per_sample();

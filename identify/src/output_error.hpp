@@ -15,6 +15,12 @@
 
 namespace pneumo::identify::detail {
 
+// The valves' lag is a parameter of the output-error fit (in ms, within [0, kLargestValveLagMs]).
+constexpr double kLargestValveLagMs = 20.0;
+inline bool FitsValveLag(const IdentifyOptions& o) {
+  return o.estimate_valve_lag && o.valve_lag_estimate == ValveLagEstimate::kJoint;
+}
+
 struct SolveReport {
   bool converged{};
   std::string message;

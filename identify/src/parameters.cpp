@@ -47,7 +47,7 @@ model::Model ModelOf(const model::Model& initial, const Scaling& s, const Parame
   return m;
 }
 
-std::vector<std::string> ParameterNames(int degree, bool dead_volumes,
+std::vector<std::string> ParameterNames(int degree, bool dead_volumes, bool valve_lag,
                                         const std::vector<std::string>& log_names) {
   std::vector<std::string> names{"polytropic_k"};
   const char* parts[3] = {"phi", "psi_pos", "psi_neg"};
@@ -59,6 +59,7 @@ std::vector<std::string> ParameterNames(int degree, bool dead_volumes,
     names.push_back("dead_volume_P_m3");
     names.push_back("dead_volume_N_m3");
   }
+  if (valve_lag) names.push_back("valve_lag_ms");
   names.push_back("viscous_N_s_per_m");
   names.push_back("dry_friction_N");
   for (const auto& log : log_names) names.push_back("mass_kg[" + log + "]");

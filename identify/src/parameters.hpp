@@ -16,6 +16,7 @@ struct Parameters {
   double dead_volume[2]{};         // V0 / (S stroke) for P, N
   double mechanics[2]{};           // b / (force_scale / velocity_scale), F_dry / force_scale
   std::vector<double> mass;        // M_log / prior_log
+  double valve_lag_ms{};           // the valves' spool lag [ms], when fitted
 };
 
 // Initial values from a model (flows projected onto the z basis).
@@ -28,9 +29,9 @@ model::Model ModelOf(const model::Model& initial, const Scaling& s, const Parame
 double ViscousOf(const Scaling& s, const Parameters& p);
 double DryFrictionOf(const Scaling& s, const Parameters& p);
 
-// Names of the shared parameters in block order: k, flow P, flow N, [V0 P, V0 N], b, F_dry,
-// then one mass per log.
-std::vector<std::string> ParameterNames(int degree, bool dead_volumes,
+// Names of the shared parameters in block order: k, flow P, flow N, [V0 P, V0 N], [valve lag],
+// b, F_dry, then one mass per log.
+std::vector<std::string> ParameterNames(int degree, bool dead_volumes, bool valve_lag,
                                         const std::vector<std::string>& log_names);
 
 }  // namespace pneumo::identify::detail

@@ -3,17 +3,18 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 namespace pneumo::identify::detail {
 namespace {
 
-// Local columns: start state, k, flow P, flow N, dead volumes, then (sliding) b, F_dry, mass:
-// at most 4 + 1 + 2 * 3 * 6 + 2 + 3 = 46.
+// Local columns: start state, k, flow P, flow N, dead volumes, then (sliding) b, F_dry, mass,
+// then the valves' lag when fitted: at most 4 + 1 + 2 * 3 * 6 + 2 + 3 + 1 = 47.
 constexpr int kMaxColumns = 48;
 using Row = std::array<double, kMaxColumns>;
 
 struct Layout {
-  int d{}, k{}, flow[2]{}, dead{}, mech{}, mass{}, width{};
+  int d{}, k{}, flow[2]{}, dead{}, mech{}, mass{}, lag{-1}, width{};
 };
 
 Layout LayoutOf(const SegmentCost& f) {
@@ -27,6 +28,7 @@ Layout LayoutOf(const SegmentCost& f) {
   l.mech = l.dead + 2;
   l.mass = l.mech + 2;
   l.width = f.seg.sliding() ? l.mass + 1 : l.mech;
+  if (f.raw_u != nullptr) l.lag = l.width++;
   return l;
 }
 
@@ -41,8 +43,9 @@ struct Model {
 };
 
 // Writes dx/dt at x (v, y driven for slow segments) into `rate`; with `K`, also
-// d(dx/dt)/d theta = F_x S + F_theta into K (rows 0..d-1, columns 0..width-1).
-void Rate(const Model& m, const Layout& lay, bool sliding, double u, const double* x,
+// d(dx/dt)/d theta = F_x S + F_theta into K (rows 0..d-1, columns 0..width-1). `du_dlag`: the
+// input's slope in the lag parameter (when fitted).
+void Rate(const Model& m, const Layout& lay, bool sliding, double u, double du_dlag, const double* x,
           double v_drive, double y_drive, const Row* S, double* rate, Row* K) {
   const double v = sliding ? x[2] : v_drive;
   const double y = sliding ? x[3] : y_drive;
@@ -94,6 +97,7 @@ void Rate(const Model& m, const Layout& lay, bool sliding, double u, const doubl
       r[off + kPhi * m.n + j] += kR_V * m.part_scale[kPhi] * zp[j];
       r[off + part * m.n + j] += kR_V * m.part_scale[part] * zp[j] * w;
     }
+    if (lay.lag >= 0) r[lay.lag] += kR_V * m.part_scale[part] * psi * sign * du_dlag;
   }
   if (!sliding) return;
   const double force = m.S[0] * x[0] - m.S[1] * x[1] - m.b * v - m.F - m.F_ext;
@@ -158,7 +162,8 @@ bool SegmentJacobianCost::Evaluate(double const* const* p, double* residuals,
   // Jacobian rows: `factor` times the sensitivity row of state `c` over the segment's blocks,
   // and `next_factor` on component `c` of the next state's block (continuity only).
   const int nblocks = static_cast<int>(parameter_block_sizes().size());
-  const int next_block = f.next_size > 0 ? nblocks - 1 : -1;
+  const int lag_block = f.raw_u != nullptr ? f.lag_block() : -1;
+  const int next_block = f.next_size > 0 ? (sliding ? 7 : 5) : -1;
   const int offsets[7] = {0, lay.k, lay.flow[0], lay.flow[1], lay.dead, lay.mech, lay.mass};
   auto write_row = [&](int row, int c, double factor, double next_factor) {
     for (int b = 0; b < nblocks; ++b) {
@@ -171,7 +176,7 @@ bool SegmentJacobianCost::Evaluate(double const* const* p, double* residuals,
         if (c < size) out[c] = next_factor;
         continue;
       }
-      const double* src = S[c].data() + offsets[b];
+      const double* src = S[c].data() + (b == lag_block ? lay.lag : offsets[b]);
       for (int j = 0; j < size; ++j) out[j] = factor * src[j];
     }
   };
@@ -198,13 +203,21 @@ bool SegmentJacobianCost::Evaluate(double const* const* p, double* residuals,
     if (f.use_v) measure_one(2, L.v_m_s[i], f.scale->v_m_s);
   };
 
+  // The lag in ms as a one-component jet: the spool's mean and its slope in the parameter.
+  using LagJet = ceres::Jet<double, 1>;
+  std::optional<SpoolInput<LagJet>> spool;
+  if (f.raw_u != nullptr) spool.emplace(L.t_s, *f.raw_u, f.seg.first, LagJet(p[lag_block][0], 0) * 1e-3);
   for (int step = 0; step < f.seg.intervals; ++step) {
     const int i = f.seg.first + step;
     measure(i);
     const double h = L.t_s[i + 1] - L.t_s[i];
     const int sub = (*f.substeps)[i];
     const double hs = h / sub;
-    const double u = L.u_V[i];
+    double u = L.u_V[i], du_dlag = 0.0;
+    if (spool) {
+      const LagJet mean = spool->Next(i);
+      u = mean.a, du_dlag = mean.v[0];
+    }
     for (int q = 0; q < sub; ++q) {
       const double theta[4] = {double(q) / sub, (q + 0.5) / sub, (q + 0.5) / sub,
                                double(q + 1) / sub};
@@ -219,7 +232,7 @@ bool SegmentJacobianCost::Evaluate(double const* const* p, double* residuals,
             for (int j = 0; j < W; ++j) Ss[c][j] = S[c][j] + c_stage[st] * K[c][j];
         const DrivenMotion mo =
             sliding ? DrivenMotion{} : DrivenMotionAt(*f.log, std::size_t(i), theta[st]);
-        Rate(m, lay, sliding, u, xs, mo.v_m_s, mo.y_m, jac ? (st == 0 ? S : Ss) : nullptr, k,
+        Rate(m, lay, sliding, u, du_dlag, xs, mo.v_m_s, mo.y_m, jac ? (st == 0 ? S : Ss) : nullptr, k,
              jac ? K : nullptr);
         for (int c = 0; c < d; ++c) kacc[c] += w_stage[st] * k[c];
         if (jac)

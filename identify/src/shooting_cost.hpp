@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -36,6 +37,48 @@ T Huber(const T& r, double delta) {
 template <typename T>
 T Hinge(const T& x) { return ValueOf(x) > 0.0 ? x : T(0.0); }
 
+// The spool's mean position over each sample interval (dataset.hpp's SpoolLog) for a lag that
+// is being fitted (T [s], a double or a Ceres jet), from the raw u, interval after interval.
+// The spool starts at rest on u a warm-up of 16 T before the first interval (its memory there,
+// e^-16, is 1.1e-7) or at the log's start. At T = 0 the mean is u and its slope in T is
+// (u_prev - u) / h, the formula's limit.
+template <typename T>
+class SpoolInput {
+ public:
+  SpoolInput(const std::vector<double>& t_s, const std::vector<double>& u, int first, const T& lag_s)
+      : t_(t_s), u_(u), lag_(lag_s), x_(0.0) {
+    const double lag = ValueOf(lag_s);
+    int start = first;
+    if (lag <= 0.0)
+      start = first > 0 ? first - 1 : 0;
+    else
+      while (start > 0 && t_s[first] - t_s[start] < 16.0 * lag) --start;
+    x_ = T(u[start]);
+    for (int i = start; i < first; ++i) Next(i);
+  }
+  // The mean over interval i (the one after the last asked), the spool then at its end.
+  T Next(int i) {
+    using std::exp;
+    const double h = t_[i + 1] - t_[i];
+    const T ui(u_[i]);
+    if (ValueOf(lag_) <= 0.0) {
+      const T mean = ui + (x_ - ui) * (lag_ * (1.0 / h));
+      x_ = ui + (x_ - ui) * (lag_ * 0.0);
+      return mean;
+    }
+    const T decay = exp(T(-h) / lag_);
+    const T mean = ui + (x_ - ui) * (lag_ * (1.0 / h)) * (T(1.0) - decay);
+    x_ = ui + (x_ - ui) * decay;
+    return mean;
+  }
+
+ private:
+  const std::vector<double>& t_;
+  const std::vector<double>& u_;
+  T lag_;
+  T x_;
+};
+
 // Residual scales of one log's channels (updated between solves).
 struct ChannelScales {
   double p_Pa{}, y_m{}, v_m_s{};
@@ -56,6 +99,10 @@ struct SegmentCost {
   double continuity_weight;
   double mass_prior_kg;
   bool use_v;
+  // Non-null: the valves' lag is fitted, its block (in ms) last; u is this raw u through it.
+  // Null: the log's u (already through a fixed lag, if any).
+  const std::vector<double>* raw_u{nullptr};
+  int lag_block() const { return (seg.sliding() ? 7 : 5) + (next_size > 0 ? 1 : 0); }
 
   int measured_samples() const { return seg.intervals + (seg.measure_last ? 1 : 0); }
   int residuals_per_sample() const { return seg.sliding() ? (use_v ? 4 : 3) : 2; }
@@ -108,13 +155,15 @@ struct SegmentCost {
       r[k++] = Huber((x.y_m - T(L.y_m[i])) * T(1.0 / scale->y_m), huber);
       if (use_v) r[k++] = Huber((x.v_m_s - T(L.v_m_s[i])) * T(1.0 / scale->v_m_s), huber);
     };
+    std::optional<SpoolInput<T>> spool;
+    if (raw_u != nullptr) spool.emplace(L.t_s, *raw_u, seg.first, p[lag_block()][0] * T(1e-3));
     for (int step = 0; step < seg.intervals; ++step) {
       const int i = seg.first + step;
       measure(i);
       const double h = L.t_s[i + 1] - L.t_s[i];
       const int sub = (*substeps)[i];
       const double hs = h / sub;
-      const T u(L.u_V[i]);
+      const T u = spool ? spool->Next(i) : T(L.u_V[i]);
       // Slow intervals: the pressure equations driven by the measured y and v.
       auto rate = [&](const model::StateT<T>& xs, double theta) {
         if (sliding) return model::Derivative(a, u, xs, friction);

@@ -43,7 +43,7 @@ py::dict Identify(const py::list& log_args, const py::object& initial_arg, const
   if (py::isinstance<py::bool_>(valve_lag_ms) ||
       !(py::isinstance<py::str>(valve_lag_ms) || py::isinstance<py::int_>(valve_lag_ms) ||
         py::isinstance<py::float_>(valve_lag_ms)))
-    throw py::type_error("valve_lag_ms: a lag in ms or 'auto', found " +
+    throw py::type_error("valve_lag_ms: a lag in ms, 'auto' or 'fit', found " +
                          py::repr(valve_lag_ms).cast<std::string>());
   std::string lag = py::isinstance<py::str>(valve_lag_ms)
                         ? valve_lag_ms.cast<std::string>()
@@ -130,8 +130,8 @@ void RegisterIdentify(py::module_& m) {
 
 logs, validate_on: pneumo.log/1 paths or log dicts (held-out logs for validate_on); initial: the
 pneumo.model/1 whose geometry, gas and supply are taken as measured (path or dict); flows:
-pneumo.flow/1 flow-bench data; valve_lag_ms: the valves' spool lag in ms, or "auto" to estimate
-it (--valve-lag-ms); the other keywords are the CLI's flags (--dead-volumes, --phi-bound, --autodiff,
+pneumo.flow/1 flow-bench data; valve_lag_ms: the valves' spool lag in ms, "auto" to estimate
+it by a scan of fits or "fit" to fit it with the model (--valve-lag-ms); the other keywords are the CLI's flags (--dead-volumes, --phi-bound, --autodiff,
 --flow-degree, --segment-length, --threads, --trajectory, --operating-gains, --no-coverage, -o,
 --box-out, --plot) with its defaults. A dict is written to a temporary file first, whose path
 names it in the result. Files are written only when the fit converged.

@@ -189,6 +189,24 @@ class Identify(unittest.TestCase):
         lag_free = pneumo.simulate_pressures(model, pneumo.read_log(LOGS[0]))
         self.assertGreater(np.max(np.abs(lag_free["p_P_model_Pa"] - q)), 100.0)
 
+    def test_a_fitted_valve_lag_is_the_one_the_fit_figures_use(self):
+        with scratch() as tmp:
+            out = os.path.join(tmp, "model.json")
+            r = pneumo.identify(LOGS[:1], initial=data("nominal_model.json"), valve_lag_ms="fit",
+                                flows=[data("flow_bench_P.csv"), data("flow_bench_N.csv")],
+                                output=out)
+            with open(out) as f:
+                model = json.load(f)
+        self.assertEqual(r["status"], "converged")
+        lag = r["fit"]["valve_lag"]
+        self.assertTrue(lag["estimated"])
+        self.assertAlmostEqual(lag["lag_s"], 0.002, delta=0.5e-3)  # the sample rig's spools
+        # The figures are the model's with u through the fitted lag, as simulate_pressures runs it.
+        trace = pneumo.simulate_pressures(model, pneumo.read_log(LOGS[0]))
+        p, q = trace["p_P_Pa"], trace["p_P_model_Pa"]
+        fit = 100 * (1 - np.linalg.norm(p - q) / np.linalg.norm(p - p.mean()))
+        self.assertAlmostEqual(fit, r["fit"]["logs"][0]["p_P_fit_percent"], delta=1e-6)
+
 
 if __name__ == "__main__":
     unittest.main()

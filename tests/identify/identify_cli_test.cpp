@@ -255,6 +255,17 @@ TEST(IdentifyCommand, ValveLagIsRecordedAndABadOneIsRefusedBeforeWriting) {
   EXPECT_EQ(m.provenance.at("options").at("valve_lag_s").get<double>(), 0.002);
   EXPECT_FALSE(m.provenance.at("options").at("estimate_valve_lag").get<bool>());
 
+  // fit: the lag fitted with the model (the sample rig's spools lag 2 ms), with its sd.
+  const Output f = RunCommand(kPneumo + " identify " + log + initial + " --valve-lag-ms fit -o " +
+                              (dir / "fitted.json").string());
+  ASSERT_EQ(f.exit_code, 0) << f.out;
+  EXPECT_THAT(f.out, HasSubstr("fitted with the model (sd "));
+  const pneumo::model::Model fm = pneumo::model::ReadModel((dir / "fitted.json").string());
+  EXPECT_TRUE(fm.fit.at("valve_lag").at("estimated").get<bool>());
+  EXPECT_NEAR(fm.fit.at("valve_lag").at("lag_s").get<double>(), 0.002, 0.5e-3);
+  EXPECT_TRUE(fm.provenance.at("options").at("estimate_valve_lag").get<bool>());
+  EXPECT_EQ(fm.provenance.at("options").at("valve_lag_estimate"), "joint");
+
   for (const std::string bad : {"2x", "-1", "101", "nan"}) {
     const Output b = RunCommand(kPneumo + " identify " + log + initial + " --valve-lag-ms " + bad +
                                 " -o " + (dir / "bad_model.json").string());

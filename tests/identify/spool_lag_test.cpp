@@ -1,11 +1,14 @@
 // The spool lag identify puts the logs' u through (IdentifyOptions::valve_lag_s): each interval's
 // u is the mean of the first-order spool position over it, checked against the analytic step
 // response integrated numerically.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
 #include "dataset.hpp"
+#include "shooting_cost.hpp"
 #include "pneumo/identify/identify.hpp"
 #include "rig_support.hpp"
 
@@ -57,6 +60,75 @@ TEST(ValveLagEstimate, SaysWhenItIsAtTheEndOfTheCandidatesRange) {
     EXPECT_EQ(r.valve_lag_at_range_end, lag_s > 0.006) << "estimate " << r.valve_lag_s << " s";
     if (lag_s < 0.006) {
       EXPECT_NEAR(r.valve_lag_s, lag_s, 0.001);
+    }
+  }
+}
+
+// The fitted lag's input (SpoolInput, inside the residuals) is SpoolLog's interval means, from a
+// warm-up of 16 lags instead of the log's start, and its jet slope in the lag is the finite
+// difference of SpoolLog's; at lag 0 the means are u and the slope the formula's limit.
+TEST(SpoolInput, IsTheSpoolLogsMeansWithTheirSlopeInTheLag) {
+  const double h = 0.004;
+  model::RigLog log;
+  for (int k = 0; k < 60; ++k) {
+    log.t_s.push_back(h * k);
+    log.u_V.push_back(std::sin(0.7 * k) + (k % 7 < 3 ? 1.5 : -2.0));  // steps of a few volts
+    for (auto* c : {&log.p_P_Pa, &log.p_N_Pa, &log.y_m, &log.v_m_s}) c->push_back(0.0);
+  }
+  using Jet = ceres::Jet<double, 1>;
+  for (const double lag : {0.002, 0.009}) {
+    const double d = 1e-7;
+    const auto at = SpoolLog(log, lag), above = SpoolLog(log, lag + d), below = SpoolLog(log, lag - d);
+    const int first = 40;
+    SpoolInput<Jet> input(log.t_s, log.u_V, first, Jet(lag, 0));
+    for (int i = first; i < 58; ++i) {
+      const Jet mean = input.Next(i);
+      EXPECT_NEAR(mean.a, at->u_V[i], 1e-6) << "lag " << lag << ", interval " << i;
+      const double slope = (above->u_V[i] - below->u_V[i]) / (2 * d);
+      EXPECT_NEAR(mean.v[0], slope, 1e-4 * std::max(1.0, std::abs(slope))) << "lag " << lag << ", interval " << i;
+    }
+  }
+  SpoolInput<Jet> input(log.t_s, log.u_V, 10, Jet(0.0, 0));
+  for (int i = 10; i < 20; ++i) {
+    const Jet mean = input.Next(i);
+    EXPECT_EQ(mean.a, log.u_V[i]);
+    EXPECT_NEAR(mean.v[0], (log.u_V[i - 1] - log.u_V[i]) / h, 1e-12);
+  }
+}
+
+// --valve-lag-ms fit: the lag is one parameter more of the output-error fit. On the virtual rig
+// it lands on the spools' own lag, 2 ms and 9 ms (beyond the scan's candidates), with a standard
+// deviation, and the analytic segment Jacobians agree with autodiff's.
+TEST(ValveLagFit, EstimatesTheRigsLagWithTheModel) {
+  for (const double lag_s : {0.002, 0.009}) {
+    rig::RigParams params = rig::DefaultRigParams();
+    params.valve_P.spool_time_constant_s = params.valve_N.spool_time_constant_s = lag_s;
+    IdentifyOptions options;
+    options.estimate_valve_lag = true;
+    options.valve_lag_estimate = ValveLagEstimate::kJoint;
+    options.coverage.enabled = false;
+    const std::vector<NamedLog> logs = {test::RigTrackingLog(params, 27.0, 1.0, 12.0, 5)};
+    const IdentifyResult r = Identify(logs, test::PerturbedInitial(params), test::RigFlowBench(params), options);
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_TRUE(r.valve_lag_estimated);
+    EXPECT_TRUE(r.valve_lag_scores.empty());
+    EXPECT_FALSE(r.valve_lag_at_range_end);
+    EXPECT_NEAR(r.valve_lag_s, lag_s, 0.5e-3);
+    const auto p = std::find_if(r.parameters.begin(), r.parameters.end(),
+                                [](const ParameterEstimate& e) { return e.name == "valve_lag_ms"; });
+    ASSERT_NE(p, r.parameters.end());
+    EXPECT_NEAR(p->value, 1e3 * r.valve_lag_s, 1e-12);
+    EXPECT_GT(p->std_dev, 0.0);
+    EXPECT_LT(p->std_dev, 0.5);  // ms
+    EXPECT_EQ(r.model.fit.at("valve_lag").at("lag_s").get<double>(), r.valve_lag_s);
+    std::printf("rig lag %.1f ms: fitted %.3f ms, sd %.2g ms\n", 1e3 * lag_s, p->value, p->std_dev);
+    if (lag_s == 0.002) {
+      options.autodiff_segments = true;
+      options.compute_covariance = false;
+      const IdentifyResult a = Identify(logs, test::PerturbedInitial(params), test::RigFlowBench(params), options);
+      ASSERT_TRUE(a.ok()) << a.message;
+      EXPECT_NEAR(a.valve_lag_s / r.valve_lag_s, 1.0, 1e-6);
+      EXPECT_NEAR(a.model.gas.polytropic_k / r.model.gas.polytropic_k, 1.0, 1e-6);
     }
   }
 }

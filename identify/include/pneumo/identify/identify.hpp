@@ -73,6 +73,7 @@ FlowChamber ChamberOfFlow(const model::FlowMeasurements& flow, const std::string
 // dead_volume_max_rel_sd and no poorly identifiable direction leans on one — else fixed, saying
 // why. Wrong fixed volumes bias k (k absorbs a volume error).
 enum class DeadVolumes { kAuto, kFree, kFixed };
+enum class ValveLagEstimate { kJoint, kScan };
 const char* ToString(DeadVolumes mode);
 
 enum class PhiBound { kRelative, kAbsolute };
@@ -112,9 +113,13 @@ struct IdentifyOptions {
   // (u itself). A 2 ms lag ignored biases the near-null flow by ~0.05 g/s on the virtual rig,
   // enough to move a held pressure by bars (README, held-out fidelity).
   double valve_lag_s{0.0};
-  // Estimate valve_lag_s from the logs instead: a fit at each candidate lag in 0-6.5 ms, and the
-  // one whose fit simulates the logs' pressures best (about ten fits' time; identify.cpp).
+  // Estimate valve_lag_s from the logs instead (starting from valve_lag_s, or 2 ms when 0).
   bool estimate_valve_lag{false};
+  // How: kScan (--valve-lag-ms auto) fits at each candidate lag of 0-6.5 ms and keeps the one
+  // whose fit simulates the logs' pressures best (about ten fits' time; identify.cpp). kJoint
+  // (--valve-lag-ms fit) makes the lag one more parameter of the output-error fit, in [0, 20]
+  // ms: one fit's time, with its standard deviation (README: where it falls short of the scan).
+  ValveLagEstimate valve_lag_estimate{ValveLagEstimate::kScan};
   // Segment residuals differentiated by Ceres' autodiff (jets through eq. 1-4 and the RK4 steps)
   // instead of the analytic forward sensitivities: the same Jacobian, about ten times slower.
   bool autodiff_segments{false};
@@ -199,7 +204,8 @@ struct IdentifyResult {
   double valve_lag_s{};
   bool valve_lag_estimated{false};
   std::vector<std::pair<double, double>> valve_lag_scores;  // (lag [s], fit [%])
-  // The estimate is the largest candidate's (6 ms) or beyond it: the true lag may be longer.
+  // The estimate is the largest candidate's (6 ms) or beyond it, or at the joint fit's 20 ms
+  // bound: the true lag may be longer.
   bool valve_lag_at_range_end{false};
   // The data-derived dry_friction_rate_N_per_s (the box's, and fit.friction_rate): a Stribeck
   // curve F_c + dF exp(-(v/v_s)^2)
