@@ -63,8 +63,8 @@ if(PNEUMO_SLOW_TESTS AND TARGET pneumo::tune)
     add_dependencies(pneumo_tune_slow_tests pneumo pneumo-run)
   endif()
 endif()
-# Held-out fidelity over four rig configurations: 16 identifications a rig (the lag estimated in
-# half of them, about ten fits each), 40-90 s a test.
+# Held-out fidelity over four rig configurations: 6 identifications a rig (the lag ignored,
+# scanned at about ten fits, fitted with the model), 50-110 s a test.
 if(PNEUMO_SLOW_TESTS AND TARGET pneumo::identify)
   pneumo_add_tests(identify_heldout pneumo::identify pneumo::rig)
 endif()

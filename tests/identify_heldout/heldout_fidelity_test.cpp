@@ -77,9 +77,15 @@ struct Row {
   double lag_s{};
 };
 
-// `estimate_lag`: identify estimates the valves' lag (--valve-lag-ms auto); otherwise u drives
-// the static flows directly (the default). The reference fit puts u through the same lag.
-Row Measure(const Config& c, bool with_holds, bool estimate_lag) {
+// How the valves' lag is treated: ignored (the default: u drives the static flows directly),
+// estimated by the scan of fits (--valve-lag-ms auto), or fitted with the model (fit). The
+// reference fit puts u through the same lag.
+enum class Lag { kIgnored, kScan, kFit };
+
+// `expect_ok`: the identification is expected to succeed (the fitted lag's shortfalls are
+// measured: Goals below).
+Row Measure(const Config& c, bool with_holds, Lag lag_mode, bool expect_ok = true) {
+  const bool estimate_lag = lag_mode != Lag::kIgnored;
   std::vector<NamedLog> logs;
   for (std::size_t i = 0; i < c.masses_kg.size(); ++i)
     logs.push_back(test::RigTrackingLog(c.params, c.masses_kg[i], c.priors_rel[i], 30.0, 21 + i,
@@ -96,10 +102,15 @@ Row Measure(const Config& c, bool with_holds, bool estimate_lag) {
   // said explicitly (the default, which --dead-volumes auto may replace).
   options.dead_volumes = DeadVolumes::kFixed;
   options.estimate_valve_lag = estimate_lag;
+  options.valve_lag_estimate = lag_mode == Lag::kFit ? ValveLagEstimate::kJoint : ValveLagEstimate::kScan;
   const auto benches = test::RigFlowBench(c.params, c.bench, c.params.supply_pressure_Pa - 0.1e5);
   const IdentifyResult r = Identify(logs, test::PerturbedInitial(c.params), benches, options, {held_out});
-  EXPECT_TRUE(r.ok()) << ToString(r.status) << ": " << r.message;
-  if (!r.ok()) return {};
+  EXPECT_EQ(r.ok(), expect_ok) << ToString(r.status) << ": " << r.message;
+  if (!r.ok()) {
+    std::printf("| %s | %s | fit: %s |\n", c.name.c_str(), with_holds ? "2 PRBS + holds" : "2 PRBS",
+                ToString(r.status));
+    return {};
+  }
   options.estimate_valve_lag = false;
   options.valve_lag_s = r.valve_lag_s;
   const LogFit reference = EvaluateFit(rig::NominalModelOf(c.params), held_out,
@@ -121,7 +132,8 @@ Row Measure(const Config& c, bool with_holds, bool estimate_lag) {
   const double null_N = test::NullFlowErrorKgPerS(r.model.flow.N, c.params, rig::Chamber::kN,
                                                  test::VisitedPressures({held_out}, rig::Chamber::kN));
   char lag[32] = "none";
-  if (estimate_lag) std::snprintf(lag, sizeof lag, "auto: %.3g ms", 1e3 * r.valve_lag_s);
+  if (estimate_lag)
+    std::snprintf(lag, sizeof lag, "%s: %.3g ms", lag_mode == Lag::kFit ? "fit" : "auto", 1e3 * r.valve_lag_s);
   std::printf("| %s | %s | %s | %.0f / %.0f %% | %.1f / %.1f | %.1f / %.1f | %.3f / %.3f | %.1f %% | "
               "%+.1f %% | %+.1f %% | %+.1f %% |\n",
               c.name.c_str(), with_holds ? "2 PRBS + holds" : "2 PRBS", lag, 100.0 * NearNullShare(logs),
@@ -138,6 +150,10 @@ struct Goals {
   double prbs_points{3.0};   // held-out fit below the reference, PRBS logs, lag estimated
   double holds_points{3.0};  // the same with the holds log
   double viscous_no_lag{0.20}, viscous_lag{0.20};
+  // --valve-lag-ms fit: where it does not identify (rank deficient, not converged), and the
+  // held-out points it is allowed below the reference (measured, README).
+  bool fit_fails_prbs{false}, fit_fails_holds{false};
+  double fit_prbs_points{3.0}, fit_holds_points{3.0};
 };
 
 void ExpectMechanics(const Row& row, double viscous_rel) {
@@ -156,8 +172,18 @@ double WorstGap(const Row& row) { return std::min(row.fit_P - row.ref_P, row.fit
 // within 1 ms of the rig's own lag.
 void Check(const Config& c, const Goals& goals = {}) {
   for (const bool holds : {false, true}) {
-    const Row ignored = Measure(c, holds, false);
-    const Row estimated = Measure(c, holds, true);
+    const Row ignored = Measure(c, holds, Lag::kIgnored);
+    const Row estimated = Measure(c, holds, Lag::kScan);
+    // The lag fitted with the model: within 0.5 ms of the rig's, the mechanics within the goals.
+    const bool fit_fails = holds ? goals.fit_fails_holds : goals.fit_fails_prbs;
+    const Row fitted = Measure(c, holds, Lag::kFit, !fit_fails);
+    if (!fit_fails) {
+      ExpectMechanics(fitted, 0.20);
+      EXPECT_NEAR(fitted.lag_s, c.params.valve_P.spool_time_constant_s, 0.5e-3) << "holds " << holds;
+      const double fit_points = holds ? goals.fit_holds_points : goals.fit_prbs_points;
+      EXPECT_GT(fitted.fit_P, fitted.ref_P - fit_points) << "fit: held-out p_P, holds " << holds;
+      EXPECT_GT(fitted.fit_N, fitted.ref_N - fit_points) << "fit: held-out p_N, holds " << holds;
+    }
     ExpectMechanics(ignored, goals.viscous_no_lag);
     ExpectMechanics(estimated, goals.viscous_lag);
     const double points = holds ? goals.holds_points : goals.prbs_points;
@@ -172,8 +198,11 @@ void Check(const Config& c, const Goals& goals = {}) {
 }
 
 TEST(HeldOutFidelity, Rig32x20SevenBarBothValvesBenched) {
+  // With the lag fitted, the PRBS logs' held-out p_P falls 10.2 points short (85.8 % against
+  // 96.0 %), where the scan's 1.5 ms reaches 93.6 % (README).
   Check({"32/20 mm, 0.5 m, 7 bar, lag 2 ms, both benched", Rig(0.032, 0.020, 0.5, 7.0, 0.002),
-         {17.0, 27.0}, {1.2, 0.85}, 22.0, 0.15, Bench::kBoth});
+         {17.0, 27.0}, {1.2, 0.85}, 22.0, 0.15, Bench::kBoth},
+        {.fit_prbs_points = 10.5});
 }
 
 // Goal missed on the PRBS logs alone in the unbenched chamber N: 88.9 % against 94.5 % (5.6
@@ -181,7 +210,7 @@ TEST(HeldOutFidelity, Rig32x20SevenBarBothValvesBenched) {
 TEST(HeldOutFidelity, Rig32x20SevenBarOneValveBenched) {
   Check({"32/20 mm, 0.5 m, 7 bar, lag 2 ms, P benched", Rig(0.032, 0.020, 0.5, 7.0, 0.002),
          {17.0, 27.0}, {1.2, 0.85}, 22.0, 0.15, Bench::kPOnly},
-        {.prbs_points = 6.0});
+        {.prbs_points = 6.0, .fit_fails_prbs = true});  // fit: rank deficient (README)
 }
 
 // Goal missed for viscous friction: with the lag ignored -35 % (PRBS logs) and -43 % (with
@@ -198,8 +227,10 @@ TEST(HeldOutFidelity, Rig50x25FiveBarNoBench) {
   rig::RigParams p = Rig(0.050, 0.025, 0.8, 5.0, 0.0025);
   p.valve_P.sonic_conductance_max_m3_per_s_Pa *= 2.0;
   p.valve_N.sonic_conductance_max_m3_per_s_Pa *= 2.0;
+  // fit, with the holds log: not converged in 60 iterations (as with the lag fixed at 2 ms).
   Check({"50/25 mm, 0.8 m, 5 bar, lag 2.5 ms, no bench", p, {40.0, 60.0}, {1.3, 0.9}, 50.0, 0.25,
-         Bench::kNone});
+         Bench::kNone},
+        {.fit_fails_holds = true});
 }
 
 }  // namespace
