@@ -34,7 +34,7 @@ PreparedLog Prepare(const NamedLog& named, const model::Model& initial,
                     const IdentifyOptions& options) {
   PreparedLog p;
   if (options.valve_lag_s > 0.0) p.spool_log = SpoolLog(named.log, options.valve_lag_s);
-  if (options.estimate_valve_lag) p.raw_u = named.log.u_V;
+  if (FitsValveLag(options)) p.raw_u = named.log.u_V;
   const model::RigLog& log = p.spool_log ? *p.spool_log : named.log;
   p.name = named.name;
   p.log = &log;

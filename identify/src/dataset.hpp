@@ -11,6 +11,13 @@
 
 namespace pneumo::identify::detail {
 
+// The valves' lag is a parameter of the output-error fit when estimated jointly, within
+// [0, kLargestValveLagS] (fitted in ms).
+constexpr double kLargestValveLagS = 0.020;
+inline bool FitsValveLag(const IdentifyOptions& o) {
+  return o.estimate_valve_lag && o.valve_lag_estimate == ValveLagEstimate::kJoint;
+}
+
 // Mode of the interval [t_i, t_{i+1}]: sliding in +y / -y, or "slow" (stuck, reversing,
 // creeping, at an end stop), where only the pressure equations are fitted.
 enum class IntervalMode : signed char { kSlow = 0, kForward = 1, kBackward = -1 };

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -204,6 +205,8 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
   // error runs on u through it.
   IdentifyOptions options = asked;
   if (fit_lag && !(options.valve_lag_s > 0.0)) options.valve_lag_s = 2e-3;
+  PNEUMO_THROW_UNLESS(!fit_lag || options.valve_lag_s <= detail::kLargestValveLagS,
+                      "IdentifyOptions: a fitted valve lag starts within [0, 20] ms");
   PNEUMO_THROW_UNLESS(options.flow_degree >= 0 && options.flow_degree <= 5,
                       "IdentifyOptions: flow_degree in 0..5");
   PNEUMO_THROW_UNLESS(options.max_flow_degree >= 1 && options.max_flow_degree <= 5,
@@ -242,7 +245,7 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
                                       : IdentifyStatus::kInvalidInput,
                   problem->message);
   }
-  result.valve_lag_s = options.valve_lag_s;
+  result.valve_lag_s = asked.valve_lag_s;  // the fitted one once fitted
   bool has_negative = false, has_positive = false;
   for (const auto& log : logs)
     for (double u : log.log.u_V) has_negative |= u < 0.0, has_positive |= u > 0.0;
@@ -289,20 +292,23 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
   }
   detail::Parameters start = ee.parameters;
   start.valve_lag_ms = 1e3 * options.valve_lag_s;
-  detail::OutputErrorFit fit(prepared, bench, initial, scaling, start, options);
-  const detail::SolveReport report = fit.Solve();
+  // Owned here so that it goes before the logs are prepared again (its residuals point at them).
+  auto fit = std::make_unique<detail::OutputErrorFit>(prepared, bench, initial, scaling, start, options);
+  const detail::SolveReport report = fit->Solve();
+  const std::size_t segment_count = fit->segment_count();
   result.iterations = report.iterations;
   result.initial_cost = report.initial_cost;
   result.final_cost = report.final_cost;
   result.solve_time_s = report.time_s;
-  const detail::Parameters& P = fit.parameters();
+  const detail::Parameters P = fit->parameters();
   std::vector<double> priors;
   std::vector<std::string> log_names;
   for (const auto& p : prepared) priors.push_back(p.mass_prior_kg), log_names.push_back(p.name);
   result.model = detail::ModelOf(initial, scaling, P, priors);
 
   // 3. Statistics.
-  const detail::Statistics st = fit.ComputeStatistics();
+  const detail::Statistics st = fit->ComputeStatistics();
+  fit.reset();
   result.condition_number = st.condition_number;
   const auto names = detail::ParameterNames(ee.degree, free_volumes, fit_lag, log_names);
   std::vector<double> values{P.k};
@@ -368,7 +374,6 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
     result.valve_lag_at_range_end = P.valve_lag_ms >= detail::kLargestValveLagMs - 1e-6;
     options.valve_lag_s = result.valve_lag_s;
     options.estimate_valve_lag = false;
-    // In place: the fit, whose residuals point at these logs, is not evaluated after step 3.
     for (std::size_t l = 0; l < logs.size(); ++l) prepared[l] = detail::Prepare(logs[l], initial, options);
   }
   std::vector<double> masses, mass_std;
@@ -416,7 +421,7 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
     }
   } else {
     result.status = IdentifyStatus::kConverged;
-    msg << "converged in " << report.iterations << " iterations (" << fit.segment_count()
+    msg << "converged in " << report.iterations << " iterations (" << segment_count
         << " segments, flow degree " << ee.degree << ")";
   }
   result.message = msg.str();
@@ -444,7 +449,9 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
         {"flow_bench_rel_sigma", options.flow_bench_rel_sigma},
         {"valve_prior_rel", options.valve_prior_rel},
         {"valve_lag_s", asked.valve_lag_s}, {"estimate_valve_lag", asked.estimate_valve_lag},
-        {"valve_lag_estimate", asked.valve_lag_estimate == ValveLagEstimate::kJoint ? "joint" : "scan"},
+        {"valve_lag_estimate", !asked.estimate_valve_lag ? "none"
+                               : fit_lag ? "joint" : "scan"},
+        {"valve_lag_start_s", fit_lag ? start.valve_lag_ms * 1e-3 : asked.valve_lag_s},
         {"max_iterations", options.max_iterations},
         {"function_tolerance", options.function_tolerance},
         {"prediction_horizon_s", options.prediction_horizon_s}}}};
@@ -541,8 +548,10 @@ IdentifyResult IdentifyEstimatingLag(const std::vector<NamedLog>& logs,
   r.valve_lag_at_range_end = best_lag >= 1e-3 * kLargestCandidateMs;
   if (r.model.fit.is_object() && r.model.fit.contains("valve_lag"))
     r.model.fit["valve_lag"] = ResultToJson(r).at("fit").at("valve_lag");
-  if (r.model.provenance.contains("options"))  // what was asked: the estimate
+  if (r.model.provenance.contains("options")) {  // what was asked: the estimate
     r.model.provenance["options"]["estimate_valve_lag"] = true;
+    r.model.provenance["options"]["valve_lag_estimate"] = "scan";
+  }
   return r;
 }
 

@@ -15,11 +15,7 @@
 
 namespace pneumo::identify::detail {
 
-// The valves' lag is a parameter of the output-error fit (in ms, within [0, kLargestValveLagMs]).
-constexpr double kLargestValveLagMs = 20.0;
-inline bool FitsValveLag(const IdentifyOptions& o) {
-  return o.estimate_valve_lag && o.valve_lag_estimate == ValveLagEstimate::kJoint;
-}
+constexpr double kLargestValveLagMs = 1e3 * kLargestValveLagS;
 
 struct SolveReport {
   bool converged{};

@@ -46,12 +46,17 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
     nlohmann::json lag = {{"lag_s", r.valve_lag_s}, {"estimated", r.valve_lag_estimated},
                           {"meaning", "first-order spool lag the logs' u was put through before "
                                       "the static flow functions (dx/dt = (u - x) / lag)"}};
+    if (r.valve_lag_estimated) {
+      lag["at_range_end"] = r.valve_lag_at_range_end;
+      lag["method"] = r.valve_lag_scores.empty() ? "fitted with the model" : "scan of fits";
+      for (const ParameterEstimate& p : r.parameters)
+        if (p.name == "valve_lag_ms") lag["sd_s"] = 1e-3 * p.std_dev;
+    }
     if (!r.valve_lag_scores.empty()) {
       nlohmann::json scores = nlohmann::json::array();
       for (const auto& [lag_s, fit_percent] : r.valve_lag_scores)
         scores.push_back({{"lag_s", lag_s}, {"pressure_fit_percent", fit_percent}});
       lag["scores"] = scores;
-      lag["at_range_end"] = r.valve_lag_at_range_end;
     }
     fit["valve_lag"] = lag;
   }

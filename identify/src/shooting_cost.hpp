@@ -39,20 +39,17 @@ T Hinge(const T& x) { return ValueOf(x) > 0.0 ? x : T(0.0); }
 
 // The spool's mean position over each sample interval (dataset.hpp's SpoolLog) for a lag that
 // is being fitted (T [s], a double or a Ceres jet), from the raw u, interval after interval.
-// The spool starts at rest on u a warm-up of 16 T before the first interval (its memory there,
-// e^-16, is 1.1e-7) or at the log's start. At T = 0 the mean is u and its slope in T is
-// (u_prev - u) / h, the formula's limit.
+// The spool starts at rest on u a warm-up of 16 times the largest lag before the first interval
+// (its memory there, e^-16 at most, is 1.1e-7), or at the log's start: a start that does not
+// move with T, so that the residuals are smooth in it. At T = 0 the mean is u and its slope in
+// T is (u_prev - u) / h, the formula's limit.
 template <typename T>
 class SpoolInput {
  public:
   SpoolInput(const std::vector<double>& t_s, const std::vector<double>& u, int first, const T& lag_s)
       : t_(t_s), u_(u), lag_(lag_s), x_(0.0) {
-    const double lag = ValueOf(lag_s);
     int start = first;
-    if (lag <= 0.0)
-      start = first > 0 ? first - 1 : 0;
-    else
-      while (start > 0 && t_s[first] - t_s[start] < 16.0 * lag) --start;
+    while (start > 0 && t_s[first] - t_s[start] < 16.0 * kLargestValveLagS) --start;
     x_ = T(u[start]);
     for (int i = start; i < first; ++i) Next(i);
   }

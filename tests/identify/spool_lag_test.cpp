@@ -120,15 +120,23 @@ TEST(ValveLagFit, EstimatesTheRigsLagWithTheModel) {
     EXPECT_NEAR(p->value, 1e3 * r.valve_lag_s, 1e-12);
     EXPECT_GT(p->std_dev, 0.0);
     EXPECT_LT(p->std_dev, 0.5);  // ms
-    EXPECT_EQ(r.model.fit.at("valve_lag").at("lag_s").get<double>(), r.valve_lag_s);
+    const nlohmann::json& lag_json = r.model.fit.at("valve_lag");
+    EXPECT_EQ(lag_json.at("lag_s").get<double>(), r.valve_lag_s);
+    EXPECT_EQ(lag_json.at("sd_s").get<double>(), 1e-3 * p->std_dev);
+    EXPECT_FALSE(lag_json.at("at_range_end").get<bool>());
+    EXPECT_EQ(r.model.provenance.at("options").at("valve_lag_estimate"), "joint");
+    EXPECT_EQ(r.model.provenance.at("options").at("valve_lag_start_s").get<double>(), 0.002);
     std::printf("rig lag %.1f ms: fitted %.3f ms, sd %.2g ms\n", 1e3 * lag_s, p->value, p->std_dev);
     if (lag_s == 0.002) {
       options.autodiff_segments = true;
-      options.compute_covariance = false;
       const IdentifyResult a = Identify(logs, test::PerturbedInitial(params), test::RigFlowBench(params), options);
       ASSERT_TRUE(a.ok()) << a.message;
       EXPECT_NEAR(a.valve_lag_s / r.valve_lag_s, 1.0, 1e-6);
       EXPECT_NEAR(a.model.gas.polytropic_k / r.model.gas.polytropic_k, 1.0, 1e-6);
+      const auto q = std::find_if(a.parameters.begin(), a.parameters.end(),
+                                  [](const ParameterEstimate& e) { return e.name == "valve_lag_ms"; });
+      ASSERT_NE(q, a.parameters.end());
+      EXPECT_NEAR(q->std_dev / p->std_dev, 1.0, 1e-3);  // the lag's column scales its sd
     }
   }
 }
