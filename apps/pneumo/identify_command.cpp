@@ -1,6 +1,5 @@
 // pneumo identify: fit the model (eq. 1-4) to rig logs; writes pneumo.model/1 with fit and
 // provenance blocks, optionally a data-derived pneumo.box/1 and gnuplot plots.
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -185,11 +184,9 @@ int RunIdentify(const IdentifyArgs& args) {
                 "(fit.breakaway_friction_N; validation's model plant breaks loose there)\n",
                 result.breakaway_ratio * m.mechanics.dry_friction_N, result.breakaway_ratio);
     if (!result.valve_prior_note.empty()) std::printf("valve prior: %s\n", result.valve_prior_note.c_str());
-    const auto lag_fitted = std::find_if(result.parameters.begin(), result.parameters.end(),
-                                         [](const auto& p) { return p.name == "valve_lag_ms"; });
-    if (result.valve_lag_estimated && lag_fitted != result.parameters.end()) {
+    if (result.valve_lag_estimated && result.valve_lag_scores.empty()) {
       std::printf("valve lag: %.3g ms, fitted with the model (sd %.2g ms)%s\n", 1e3 * result.valve_lag_s,
-                  lag_fitted->std_dev,
+                  1e3 * result.valve_lag_sd_s,
                   result.valve_lag_at_range_end ? "; at the fit's bound, the lag may be longer" : "");
     } else if (result.valve_lag_estimated) {
       std::printf("valve lag: %.3g ms, estimated (the logs' simulated-pressure fit by lag:",

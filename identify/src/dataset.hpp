@@ -27,7 +27,7 @@ struct PreparedLog {
   const model::RigLog* log{};  // the named log's, or spool_log's
   // The log with u replaced by the spool's mean position over each interval (valve_lag_s > 0).
   std::shared_ptr<const model::RigLog> spool_log;
-  // The log's own u, for a lag fitted in the output error (IdentifyOptions::estimate_valve_lag).
+  // The log's own u, for a lag fitted in the output error (FitsValveLag).
   std::vector<double> raw_u;
   std::size_t n{};
   double sample_time_s{};

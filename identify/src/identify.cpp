@@ -372,6 +372,8 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
     result.valve_lag_s = 1e-3 * P.valve_lag_ms;
     result.valve_lag_estimated = true;
     result.valve_lag_at_range_end = P.valve_lag_ms >= detail::kLargestValveLagMs - 1e-6;
+    for (const ParameterEstimate& e : result.parameters)
+      if (e.name == "valve_lag_ms") result.valve_lag_sd_s = 1e-3 * e.std_dev;
     options.valve_lag_s = result.valve_lag_s;
     options.estimate_valve_lag = false;
     for (std::size_t l = 0; l < logs.size(); ++l) prepared[l] = detail::Prepare(logs[l], initial, options);

@@ -49,8 +49,7 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
     if (r.valve_lag_estimated) {
       lag["at_range_end"] = r.valve_lag_at_range_end;
       lag["method"] = r.valve_lag_scores.empty() ? "fitted with the model" : "scan of fits";
-      for (const ParameterEstimate& p : r.parameters)
-        if (p.name == "valve_lag_ms") lag["sd_s"] = 1e-3 * p.std_dev;
+      if (r.valve_lag_scores.empty()) lag["sd_s"] = r.valve_lag_sd_s;
     }
     if (!r.valve_lag_scores.empty()) {
       nlohmann::json scores = nlohmann::json::array();

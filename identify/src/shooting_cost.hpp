@@ -60,7 +60,7 @@ class SpoolInput {
     const T ui(u_[i]);
     if (ValueOf(lag_) <= 0.0) {
       const T mean = ui + (x_ - ui) * (lag_ * (1.0 / h));
-      x_ = ui + (x_ - ui) * (lag_ * 0.0);
+      x_ = ui;  // settled within the interval; its slope in T is 0 there
       return mean;
     }
     const T decay = exp(T(-h) / lag_);

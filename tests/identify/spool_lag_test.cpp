@@ -43,15 +43,26 @@ TEST(SpoolLog, IntervalMeansOfTheFirstOrderStepResponse) {
   EXPECT_NEAR(spool->u_V[5], 2.0 - 1.5 * (1.0 - std::exp(-2.0)), 1e-12);
 }
 
+// The default rig with spools of this lag, and the options that estimate it (`how`), coverage off.
+rig::RigParams RigWithSpoolLag(double lag_s) {
+  rig::RigParams params = rig::DefaultRigParams();
+  params.valve_P.spool_time_constant_s = params.valve_N.spool_time_constant_s = lag_s;
+  return params;
+}
+IdentifyOptions EstimatingTheLag(ValveLagEstimate how) {
+  IdentifyOptions options;
+  options.estimate_valve_lag = true;
+  options.valve_lag_estimate = how;
+  options.coverage.enabled = false;
+  return options;
+}
+
 // The estimate's candidates end at 6 ms (then +-0.5 ms about the best): a rig whose spools lag
 // 9 ms is estimated at the range's end, and the result says so; the default rig's 2 ms is not.
 TEST(ValveLagEstimate, SaysWhenItIsAtTheEndOfTheCandidatesRange) {
   for (const double lag_s : {0.002, 0.009}) {
-    rig::RigParams params = rig::DefaultRigParams();
-    params.valve_P.spool_time_constant_s = params.valve_N.spool_time_constant_s = lag_s;
-    IdentifyOptions options;
-    options.estimate_valve_lag = true;
-    options.coverage.enabled = false;
+    const rig::RigParams params = RigWithSpoolLag(lag_s);
+    const IdentifyOptions options = EstimatingTheLag(ValveLagEstimate::kScan);
     const IdentifyResult r = Identify({test::RigTrackingLog(params, 27.0, 1.0, 12.0, 5)},
                                       test::PerturbedInitial(params), test::RigFlowBench(params), options);
     ASSERT_TRUE(r.ok()) << r.message;
@@ -101,12 +112,8 @@ TEST(SpoolInput, IsTheSpoolLogsMeansWithTheirSlopeInTheLag) {
 // deviation, and the analytic segment Jacobians agree with autodiff's.
 TEST(ValveLagFit, EstimatesTheRigsLagWithTheModel) {
   for (const double lag_s : {0.002, 0.009}) {
-    rig::RigParams params = rig::DefaultRigParams();
-    params.valve_P.spool_time_constant_s = params.valve_N.spool_time_constant_s = lag_s;
-    IdentifyOptions options;
-    options.estimate_valve_lag = true;
-    options.valve_lag_estimate = ValveLagEstimate::kJoint;
-    options.coverage.enabled = false;
+    const rig::RigParams params = RigWithSpoolLag(lag_s);
+    IdentifyOptions options = EstimatingTheLag(ValveLagEstimate::kJoint);
     const std::vector<NamedLog> logs = {test::RigTrackingLog(params, 27.0, 1.0, 12.0, 5)};
     const IdentifyResult r = Identify(logs, test::PerturbedInitial(params), test::RigFlowBench(params), options);
     ASSERT_TRUE(r.ok()) << r.message;

@@ -32,6 +32,7 @@
 //     per-log fit figures, a data-derived uncertainty box.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -204,6 +205,9 @@ struct IdentifyResult {
   double valve_lag_s{};
   bool valve_lag_estimated{false};
   std::vector<std::pair<double, double>> valve_lag_scores;  // (lag [s], fit [%])
+  // Fitted with the model (--valve-lag-ms fit): the lag's standard deviation [s] (NaN otherwise,
+  // or without covariance).
+  double valve_lag_sd_s{std::nan("")};
   // The estimate is the largest candidate's (6 ms) or beyond it, or at the joint fit's 20 ms
   // bound: the true lag may be longer.
   bool valve_lag_at_range_end{false};
