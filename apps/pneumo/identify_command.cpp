@@ -171,6 +171,10 @@ int RunIdentify(const IdentifyArgs& args) {
     for (std::size_t d = 0; d < result.degree_cv_rms.size(); ++d)
       if (std::isfinite(result.degree_cv_rms[d])) std::printf(" %zu: %.4g", d + 1, result.degree_cv_rms[d]);
     std::printf(")\n");
+    if (result.flow_degree_lowered_from != 0)
+      std::printf("flow degree lowered from %d to %d: the logs do not determine the high-order flow "
+                  "coefficients (%s)\n",
+                  result.flow_degree_lowered_from, result.flow_degree, result.flow_degree_note.c_str());
     std::printf("solver: %d iterations, cost %.6g -> %.6g, %.2f s\n", result.iterations,
                 result.initial_cost, result.final_cost, result.solve_time_s);
     for (const auto& p : result.parameters) {
@@ -185,8 +189,11 @@ int RunIdentify(const IdentifyArgs& args) {
                 result.breakaway_ratio * m.mechanics.dry_friction_N, result.breakaway_ratio);
     if (!result.valve_prior_note.empty()) std::printf("valve prior: %s\n", result.valve_prior_note.c_str());
     if (result.valve_lag_estimated && result.valve_lag_scores.empty()) {
-      std::printf("valve lag: %.3g ms, fitted with the model (sd %.2g ms)%s\n", 1e3 * result.valve_lag_s,
-                  1e3 * result.valve_lag_sd_s,
+      std::printf("valve lag: %.3g ms, fitted with the model (sd %.2g ms", 1e3 * result.valve_lag_s,
+                  1e3 * result.valve_lag_sd_s);
+      if (std::isfinite(result.valve_lag_first_pass_s))
+        std::printf("; the degree chosen at a first pass's %.3g ms", 1e3 * result.valve_lag_first_pass_s);
+      std::printf(")%s\n",
                   result.valve_lag_at_range_end ? "; at the fit's bound, the lag may be longer" : "");
     } else if (result.valve_lag_estimated) {
       std::printf("valve lag: %.3g ms, estimated (the logs' simulated-pressure fit by lag:",

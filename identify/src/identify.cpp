@@ -196,7 +196,7 @@ void ApplyCoverage(IdentifyResult* r, const std::vector<PreparedLog>& prepared,
 }
 
 // One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
-IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Model& initial,
+IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Model& initial,
                             const std::vector<NamedFlow>& flows, const IdentifyOptions& asked,
                             const std::vector<NamedLog>& validation_logs) {
   const bool free_volumes = asked.dead_volumes == DeadVolumes::kFree;
@@ -461,6 +461,51 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
 }
 
 
+// Rank deficient only in flow coefficients of degree 2 and above: the degree the equation error
+// chose is more than the logs determine (one valve benched, PRBS logs: the unbenched chamber's
+// z2-z4 at degree 5), not a missing excitation (which leaves z0, z1 or the mechanics weak too).
+bool WeakOnlyInHighFlowCoefficients(const IdentifyResult& r) {
+  if (r.status != IdentifyStatus::kRankDeficient || r.weak_directions.empty()) return false;
+  for (const WeakDirection& w : r.weak_directions)
+    for (const auto& [name, component] : w.components) {
+      const auto z = name.rfind("_z");
+      const bool flow = name.rfind("phi_", 0) == 0 || name.rfind("psi_", 0) == 0;
+      if (!flow || z == std::string::npos || std::atoi(name.c_str() + z + 2) < 2) return false;
+    }
+  return true;
+}
+
+// IdentifyOnce, the degree lowered while the fit is rank deficient only in the high-order flow
+// coefficients (the degree chosen from the data, not given).
+IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Model& initial,
+                            const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
+                            const std::vector<NamedLog>& validation_logs) {
+  IdentifyResult r = IdentifyOnce(logs, initial, flows, options, validation_logs);
+  if (options.flow_degree != 0) return r;
+  const std::vector<double> cv_rms = r.degree_cv_rms;
+  const int chosen = r.flow_degree;
+  IdentifyOptions lower = options;
+  while (WeakOnlyInHighFlowCoefficients(r) && r.flow_degree > 1) {
+    std::string weak;
+    for (const WeakDirection& w : r.weak_directions)
+      for (const auto& c : w.components)
+        if (weak.find(c.first) == std::string::npos) weak += (weak.empty() ? "" : ", ") + c.first;
+    const int from = r.flow_degree;
+    lower.max_flow_degree = from - 1;
+    r = IdentifyOnce(logs, initial, flows, lower, validation_logs);
+    r.degree_cv_rms = cv_rms;
+    r.flow_degree_lowered_from = chosen;
+    r.flow_degree_note += (r.flow_degree_note.empty() ? "" : "; ") + std::string("degree ") +
+                          std::to_string(from) + " rank deficient in " + weak;
+  }
+  if (r.flow_degree_lowered_from != 0 && r.model.fit.is_object()) {
+    const nlohmann::json fit = ResultToJson(r).at("fit");
+    r.model.fit["degree_cv_rms"] = fit.at("degree_cv_rms");
+    r.model.fit["flow_degree_lowered"] = fit.at("flow_degree_lowered");
+  }
+  return r;
+}
+
 // Relative sd of the two dead volumes in an estimate with them free (NaN when unknown), and
 // whether a poorly identifiable direction leans on one.
 struct VolumeSpread {
@@ -557,13 +602,11 @@ IdentifyResult IdentifyEstimatingLag(const std::vector<NamedLog>& logs,
   return r;
 }
 
-}  // namespace
-
-IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& initial,
-                        const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
-                        const std::vector<NamedLog>& validation_logs) {
-  if (options.estimate_valve_lag && options.valve_lag_estimate == ValveLagEstimate::kScan)
-    return IdentifyEstimatingLag(logs, initial, flows, options, validation_logs);
+// With the dead volumes fixed, free, or (kAuto) free when the data determine them.
+IdentifyResult IdentifyDeadVolumes(const std::vector<NamedLog>& logs, const model::Model& initial,
+                                   const std::vector<NamedFlow>& flows,
+                                   const IdentifyOptions& options,
+                                   const std::vector<NamedLog>& validation_logs) {
   PNEUMO_THROW_UNLESS(options.dead_volume_max_rel_sd > 0.0,
                       "IdentifyOptions: dead_volume_max_rel_sd must be positive");
   const auto& g = initial.geometry;
@@ -607,6 +650,56 @@ IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& i
                                  {"estimated", r.dead_volumes_estimated},
                                  {"note", r.dead_volumes_note}};
   return r;
+}
+
+
+// The lag fitted with the model, the degree chosen from the data: a first pass at a low fixed
+// degree finds the lag, where the degree is then chosen and the final fit starts.
+IdentifyResult IdentifyFittingLagFirst(const std::vector<NamedLog>& logs,
+                                       const model::Model& initial,
+                                       const std::vector<NamedFlow>& flows,
+                                       const IdentifyOptions& options,
+                                       const std::vector<NamedLog>& validation_logs) {
+  IdentifyOptions first = options;
+  first.flow_degree = std::min(options.valve_lag_first_pass_degree, options.max_flow_degree);
+  first.compute_covariance = false;
+  first.coverage.enabled = false;
+  if (first.dead_volumes == DeadVolumes::kAuto) first.dead_volumes = DeadVolumes::kFixed;
+  const IdentifyResult pass = IdentifyDeadVolumes(logs, initial, flows, first, {});
+  if (pass.status == IdentifyStatus::kInvalidInput ||
+      pass.status == IdentifyStatus::kInsufficientExcitation)
+    return pass;  // the final fit would fail the same way
+  IdentifyOptions final_options = options;
+  const bool found = pass.valve_lag_estimated && std::isfinite(pass.valve_lag_s);
+  if (found) final_options.valve_lag_s = std::clamp(pass.valve_lag_s, 0.0, detail::kLargestValveLagS);
+  IdentifyResult r = IdentifyDeadVolumes(logs, initial, flows, final_options, validation_logs);
+  if (!found) return r;  // the first pass did not reach the lag: started where asked
+  r.valve_lag_first_pass_s = pass.valve_lag_s;
+  if (r.model.fit.is_object() && r.model.fit.contains("valve_lag"))
+    r.model.fit["valve_lag"] = ResultToJson(r).at("fit").at("valve_lag");
+  if (r.model.provenance.contains("options")) {  // what was asked: the start before the pass
+    auto& o = r.model.provenance["options"];
+    o["valve_lag_start_s"] = options.valve_lag_s > 0.0 ? options.valve_lag_s : 2e-3;
+    o["valve_lag_first_pass_degree"] = first.flow_degree;
+    o["valve_lag_first_pass_s"] = pass.valve_lag_s;
+  }
+  return r;
+}
+
+}  // namespace
+
+IdentifyResult Identify(const std::vector<NamedLog>& logs, const model::Model& initial,
+                        const std::vector<NamedFlow>& flows, const IdentifyOptions& options,
+                        const std::vector<NamedLog>& validation_logs) {
+  if (options.estimate_valve_lag && options.valve_lag_estimate == ValveLagEstimate::kScan)
+    return IdentifyEstimatingLag(logs, initial, flows, options, validation_logs);
+  PNEUMO_THROW_UNLESS(options.valve_lag_first_pass_degree >= 0 &&
+                          options.valve_lag_first_pass_degree <= 5,
+                      "IdentifyOptions: valve_lag_first_pass_degree in 0..5");
+  if (detail::FitsValveLag(options) && options.flow_degree == 0 &&
+      options.valve_lag_first_pass_degree > 0)
+    return IdentifyFittingLagFirst(logs, initial, flows, options, validation_logs);
+  return IdentifyDeadVolumes(logs, initial, flows, options, validation_logs);
 }
 
 }  // namespace pneumo::identify

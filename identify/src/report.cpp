@@ -34,6 +34,8 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
       "forward sensitivities), "
       "continuity residuals, per-sample Huber loss, bounds and flow-shape penalties";
   fit["flow_degree"] = r.flow_degree;
+  if (r.flow_degree_lowered_from != 0)
+    fit["flow_degree_lowered"] = {{"from", r.flow_degree_lowered_from}, {"why", r.flow_degree_note}};
   if (r.friction_rate.samples > 0)
     fit["friction_rate"] = {{"rate_N_per_s", r.friction_rate.rate_N_per_s},
                             {"coulomb_N", r.friction_rate.coulomb_N},
@@ -50,6 +52,7 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
       lag["at_range_end"] = r.valve_lag_at_range_end;
       lag["method"] = r.valve_lag_scores.empty() ? "fitted with the model" : "scan of fits";
       if (r.valve_lag_scores.empty()) lag["sd_s"] = r.valve_lag_sd_s;
+      if (std::isfinite(r.valve_lag_first_pass_s)) lag["first_pass_s"] = r.valve_lag_first_pass_s;
     }
     if (!r.valve_lag_scores.empty()) {
       nlohmann::json scores = nlohmann::json::array();

@@ -133,7 +133,15 @@ TEST(ValveLagFit, EstimatesTheRigsLagWithTheModel) {
     EXPECT_FALSE(lag_json.at("at_range_end").get<bool>());
     EXPECT_EQ(r.model.provenance.at("options").at("valve_lag_estimate"), "joint");
     EXPECT_EQ(r.model.provenance.at("options").at("valve_lag_start_s").get<double>(), 0.002);
-    std::printf("rig lag %.1f ms: fitted %.3f ms, sd %.2g ms\n", 1e3 * lag_s, p->value, p->std_dev);
+    // The first pass at flow degree 2, where the degree was then chosen: near the rig's lag too.
+    ASSERT_TRUE(std::isfinite(r.valve_lag_first_pass_s));
+    EXPECT_NEAR(r.valve_lag_first_pass_s, lag_s, 0.5e-3);
+    EXPECT_EQ(lag_json.at("first_pass_s").get<double>(), r.valve_lag_first_pass_s);
+    EXPECT_EQ(r.model.provenance.at("options").at("valve_lag_first_pass_degree").get<int>(), 2);
+    EXPECT_EQ(r.model.provenance.at("options").at("valve_lag_first_pass_s").get<double>(),
+              r.valve_lag_first_pass_s);
+    std::printf("rig lag %.1f ms: fitted %.3f ms, sd %.2g ms (first pass %.3f ms)\n", 1e3 * lag_s,
+                p->value, p->std_dev, 1e3 * r.valve_lag_first_pass_s);
     if (lag_s == 0.002) {
       options.autodiff_segments = true;
       const IdentifyResult a = Identify(logs, test::PerturbedInitial(params), test::RigFlowBench(params), options);

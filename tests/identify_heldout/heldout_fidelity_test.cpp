@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,7 @@ struct Row {
   bool ok{};
   double fit_P{}, fit_N{}, ref_P{}, ref_N{}, mass_rel_max{}, k_rel{}, b_rel{}, F_rel{};
   double lag_s{};
+  int degree{}, degree_lowered_from{};
 };
 
 // How the valves' lag is treated: ignored (the default: u drives the static flows directly),
@@ -82,9 +84,7 @@ struct Row {
 // reference fit puts u through the same lag.
 enum class Lag { kIgnored, kScan, kFit };
 
-// `expect_ok`: the identification is expected to succeed (the fitted lag's shortfalls are
-// measured: Goals below).
-Row Measure(const Config& c, bool with_holds, Lag lag_mode, bool expect_ok = true) {
+Row Measure(const Config& c, bool with_holds, Lag lag_mode) {
   const bool estimate_lag = lag_mode != Lag::kIgnored;
   std::vector<NamedLog> logs;
   for (std::size_t i = 0; i < c.masses_kg.size(); ++i)
@@ -105,7 +105,7 @@ Row Measure(const Config& c, bool with_holds, Lag lag_mode, bool expect_ok = tru
   options.valve_lag_estimate = lag_mode == Lag::kFit ? ValveLagEstimate::kJoint : ValveLagEstimate::kScan;
   const auto benches = test::RigFlowBench(c.params, c.bench, c.params.supply_pressure_Pa - 0.1e5);
   const IdentifyResult r = Identify(logs, test::PerturbedInitial(c.params), benches, options, {held_out});
-  EXPECT_EQ(r.ok(), expect_ok) << ToString(r.status) << ": " << r.message;
+  EXPECT_TRUE(r.ok()) << ToString(r.status) << ": " << r.message;
   if (!r.ok()) {
     std::printf("| %s | %s | fit: %s |\n", c.name.c_str(), with_holds ? "2 PRBS + holds" : "2 PRBS",
                 ToString(r.status));
@@ -118,6 +118,12 @@ Row Measure(const Config& c, bool with_holds, Lag lag_mode, bool expect_ok = tru
   Row row;
   row.ok = true;
   row.lag_s = r.valve_lag_s;
+  row.degree = r.flow_degree;
+  row.degree_lowered_from = r.flow_degree_lowered_from;
+  if (r.flow_degree_lowered_from != 0) {
+    EXPECT_EQ(r.model.fit.at("flow_degree_lowered").at("from").get<int>(), r.flow_degree_lowered_from);
+    EXPECT_EQ(r.model.fit.at("flow_degree").get<int>(), r.flow_degree);
+  }
   row.fit_P = r.validation.at(0).p_P_fit_percent;
   row.fit_N = r.validation.at(0).p_N_fit_percent;
   row.ref_P = reference.p_P_fit_percent;
@@ -131,9 +137,13 @@ Row Measure(const Config& c, bool with_holds, Lag lag_mode, bool expect_ok = tru
                                                  test::VisitedPressures({held_out}, rig::Chamber::kP));
   const double null_N = test::NullFlowErrorKgPerS(r.model.flow.N, c.params, rig::Chamber::kN,
                                                  test::VisitedPressures({held_out}, rig::Chamber::kN));
-  char lag[32] = "none";
+  char lag[64] = "none";
   if (estimate_lag)
-    std::snprintf(lag, sizeof lag, "%s: %.3g ms", lag_mode == Lag::kFit ? "fit" : "auto", 1e3 * r.valve_lag_s);
+    std::snprintf(lag, sizeof lag, "%s: %.3g ms, degree %d", lag_mode == Lag::kFit ? "fit" : "auto",
+                  1e3 * r.valve_lag_s, r.flow_degree);
+  if (r.flow_degree_lowered_from != 0)
+    std::snprintf(lag + std::strlen(lag), sizeof lag - std::strlen(lag), " (from %d)",
+                  r.flow_degree_lowered_from);
   std::printf("| %s | %s | %s | %.0f / %.0f %% | %.1f / %.1f | %.1f / %.1f | %.3f / %.3f | %.1f %% | "
               "%+.1f %% | %+.1f %% | %+.1f %% |\n",
               c.name.c_str(), with_holds ? "2 PRBS + holds" : "2 PRBS", lag, 100.0 * NearNullShare(logs),
@@ -150,10 +160,11 @@ struct Goals {
   double prbs_points{3.0};   // held-out fit below the reference, PRBS logs, lag estimated
   double holds_points{3.0};  // the same with the holds log
   double viscous_no_lag{0.20}, viscous_lag{0.20};
-  // --valve-lag-ms fit: where it does not identify (rank deficient, not converged), and the
-  // held-out points it is allowed below the reference (measured, README).
-  bool fit_fails_prbs{false}, fit_fails_holds{false};
+  // --valve-lag-ms fit: the held-out points it is allowed below the reference (measured,
+  // README), and the flow degree it had to lower from (0: none) because the fit at the degree
+  // the cross-validation chose was rank deficient in the high-order flow coefficients.
   double fit_prbs_points{3.0}, fit_holds_points{3.0};
+  int fit_prbs_lowered_from{0};
 };
 
 void ExpectMechanics(const Row& row, double viscous_rel) {
@@ -175,15 +186,13 @@ void Check(const Config& c, const Goals& goals = {}) {
     const Row ignored = Measure(c, holds, Lag::kIgnored);
     const Row estimated = Measure(c, holds, Lag::kScan);
     // The lag fitted with the model: within 0.5 ms of the rig's, the mechanics within the goals.
-    const bool fit_fails = holds ? goals.fit_fails_holds : goals.fit_fails_prbs;
-    const Row fitted = Measure(c, holds, Lag::kFit, !fit_fails);
-    if (!fit_fails) {
-      ExpectMechanics(fitted, 0.20);
-      EXPECT_NEAR(fitted.lag_s, c.params.valve_P.spool_time_constant_s, 0.5e-3) << "holds " << holds;
-      const double fit_points = holds ? goals.fit_holds_points : goals.fit_prbs_points;
-      EXPECT_GT(fitted.fit_P, fitted.ref_P - fit_points) << "fit: held-out p_P, holds " << holds;
-      EXPECT_GT(fitted.fit_N, fitted.ref_N - fit_points) << "fit: held-out p_N, holds " << holds;
-    }
+    const Row fitted = Measure(c, holds, Lag::kFit);
+    ExpectMechanics(fitted, 0.20);
+    EXPECT_NEAR(fitted.lag_s, c.params.valve_P.spool_time_constant_s, 0.5e-3) << "holds " << holds;
+    const double fit_points = holds ? goals.fit_holds_points : goals.fit_prbs_points;
+    EXPECT_GT(fitted.fit_P, fitted.ref_P - fit_points) << "fit: held-out p_P, holds " << holds;
+    EXPECT_GT(fitted.fit_N, fitted.ref_N - fit_points) << "fit: held-out p_N, holds " << holds;
+    EXPECT_EQ(fitted.degree_lowered_from, holds ? 0 : goals.fit_prbs_lowered_from) << "holds " << holds;
     ExpectMechanics(ignored, goals.viscous_no_lag);
     ExpectMechanics(estimated, goals.viscous_lag);
     const double points = holds ? goals.holds_points : goals.prbs_points;
@@ -206,11 +215,13 @@ TEST(HeldOutFidelity, Rig32x20SevenBarBothValvesBenched) {
 }
 
 // Goal missed on the PRBS logs alone in the unbenched chamber N: 88.9 % against 94.5 % (5.6
-// points); with the holds log within 1.2.
+// points); with the holds log within 1.2. With the lag fitted on the PRBS logs: degree 5 and 4
+// rank deficient in chamber N's z2-z4, lowered to 3; held-out p_P 7.4 points short (88.6 %
+// against 96.0 %; at the rig's own 2 ms, fixed, 82.7 %: README).
 TEST(HeldOutFidelity, Rig32x20SevenBarOneValveBenched) {
   Check({"32/20 mm, 0.5 m, 7 bar, lag 2 ms, P benched", Rig(0.032, 0.020, 0.5, 7.0, 0.002),
          {17.0, 27.0}, {1.2, 0.85}, 22.0, 0.15, Bench::kPOnly},
-        {.prbs_points = 6.0, .fit_fails_prbs = true});  // fit: rank deficient (README)
+        {.prbs_points = 6.0, .fit_prbs_points = 8.0, .fit_prbs_lowered_from = 5});
 }
 
 // Goal missed for viscous friction: with the lag ignored -35 % (PRBS logs) and -43 % (with
@@ -227,10 +238,11 @@ TEST(HeldOutFidelity, Rig50x25FiveBarNoBench) {
   rig::RigParams p = Rig(0.050, 0.025, 0.8, 5.0, 0.0025);
   p.valve_P.sonic_conductance_max_m3_per_s_Pa *= 2.0;
   p.valve_N.sonic_conductance_max_m3_per_s_Pa *= 2.0;
-  // fit, with the holds log: not converged in 60 iterations (as with the lag fixed at 2 ms).
+  // fit, with the holds log: p_N 3.8 points short (80.7 % against 84.5 %). Before the first
+  // pass it did not converge in 60 iterations (the degree chosen at the 2 ms start: 4).
   Check({"50/25 mm, 0.8 m, 5 bar, lag 2.5 ms, no bench", p, {40.0, 60.0}, {1.3, 0.9}, 50.0, 0.25,
          Bench::kNone},
-        {.fit_fails_holds = true});
+        {.fit_holds_points = 4.0});
 }
 
 }  // namespace

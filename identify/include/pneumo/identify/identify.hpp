@@ -121,6 +121,12 @@ struct IdentifyOptions {
   // (--valve-lag-ms fit) makes the lag one more parameter of the output-error fit, in [0, 20]
   // ms: one fit's time, with its standard deviation (README: where it falls short of the scan).
   ValveLagEstimate valve_lag_estimate{ValveLagEstimate::kScan};
+  // kJoint with the flow degree chosen from the data: a first fit at this flow degree (no
+  // covariance, coverage or held-out logs) finds the lag, then the degree is chosen and the final
+  // fit started at it. The equation error's degree depends on the lag: chosen at a start 0.5 ms
+  // off the rig's it was 4 instead of 1 on a 50/25 mm rig, whose fit then took 531 iterations
+  // (README). 0: no first pass.
+  int valve_lag_first_pass_degree{2};
   // Segment residuals differentiated by Ceres' autodiff (jets through eq. 1-4 and the RK4 steps)
   // instead of the analytic forward sensitivities: the same Jacobian, about ten times slower.
   bool autodiff_segments{false};
@@ -211,6 +217,9 @@ struct IdentifyResult {
   // The estimate is the largest candidate's (6 ms) or beyond it, or at the joint fit's 20 ms
   // bound: the true lag may be longer.
   bool valve_lag_at_range_end{false};
+  // Fitted with the model after a first pass (IdentifyOptions::valve_lag_first_pass_degree):
+  // the first pass's lag [s], where the degree was chosen and the final fit started; NaN without.
+  double valve_lag_first_pass_s{std::nan("")};
   // The data-derived dry_friction_rate_N_per_s (the box's, and fit.friction_rate): a Stribeck
   // curve F_c + dF exp(-(v/v_s)^2)
   // fitted to the sliding friction they show; the rate is its steepest slope dF sqrt(2/e) / v_s
@@ -222,6 +231,10 @@ struct IdentifyResult {
     std::size_t samples{};
   } friction_rate;
   int flow_degree{};
+  // The degree the cross-validation chose when the fit had to lower it (0: not lowered): the fit
+  // at it was rank deficient only in flow coefficients of degree 2 and above; the note names them.
+  int flow_degree_lowered_from{0};
+  std::string flow_degree_note;
   std::vector<double> degree_cv_rms;  // index d - 1 for degree d: CV simulated-pressure RMS [Pa]
   std::vector<LogFit> logs;
   std::vector<LogFit> validation;
