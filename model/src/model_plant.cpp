@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "pneumo/model/errors.hpp"
 
@@ -33,6 +34,19 @@ double BreakawayRatio(const Model& model) {
   return std::isfinite(ratio) ? std::max(1.0, ratio) : 1.0;
 }
 
+double ValveLag(const Model& model) {
+  const nlohmann::json& fit = model.fit;
+  if (!fit.is_object() || !fit.contains("valve_lag") || !fit.at("valve_lag").is_object() ||
+      !fit.at("valve_lag").contains("lag_s"))
+    return 0.0;
+  const nlohmann::json& lag = fit.at("valve_lag").at("lag_s");
+  const double lag_s = lag.is_number() ? lag.get<double>() : std::nan("");
+  if (!(lag_s >= 0.0 && lag_s <= 0.1))
+    throw std::invalid_argument("model fit.valve_lag.lag_s: " + lag.dump() +
+                                " is not a spool lag in [0, 0.1] s");
+  return lag_s;
+}
+
 ModelPlant::ModelPlant(const Model& truth, const ModelPlantOptions& options)
     : truth_(truth),
       params_(ParamsOf(truth_)),
@@ -41,12 +55,15 @@ ModelPlant::ModelPlant(const Model& truth, const ModelPlantOptions& options)
   PNEUMO_THROW_UNLESS(options.max_step_s > 0.0 && options.sample_time_s > 0.0,
                       "ModelPlant: steps must be positive");
   PNEUMO_THROW_UNLESS(options.breakaway_ratio >= 1.0, "ModelPlant: breakaway_ratio must be >= 1");
+  PNEUMO_THROW_UNLESS(options.valve_lag_s >= 0.0 && options.valve_lag_s <= 0.1,
+                      "ModelPlant: valve_lag_s in [0, 0.1] s");
   Reset(0.0);
 }
 
 void ModelPlant::Reset(double y_m) {
   state_ = RestState(truth_, y_m);
   motion_ = Motion::kStuck;
+  spool_V_ = 0.0;
   time_s_ = 0.0;
   sensors_.Reset(state_);
 }
@@ -59,10 +76,27 @@ Measurement ModelPlant::Measure() {
 }
 
 void ModelPlant::Advance(double u_V, double duration_s) {
-  const System system{&params_, truth_.mechanics.dry_friction_N,
-                      options_.breakaway_ratio * truth_.mechanics.dry_friction_N, u_V,
-                      truth_.geometry.stroke_m};
-  IntegrateStickSlip(system, duration_s, options_.max_step_s, &state_, &motion_);
+  System system{&params_, truth_.mechanics.dry_friction_N,
+                options_.breakaway_ratio * truth_.mechanics.dry_friction_N, u_V,
+                truth_.geometry.stroke_m};
+  const double lag = options_.valve_lag_s;
+  if (lag > 0.0) {
+    // The spool's exact response to the held u, over pieces of at most half the lag, each
+    // piece's flows driven by the spool's mean over it (as identify drives its flows).
+    const double h_max = std::min(options_.max_step_s, 0.5 * lag);
+    const int pieces = std::max(1, static_cast<int>(std::ceil(duration_s / h_max - 1e-9)));
+    const double h = duration_s / pieces;
+    const double decay = std::exp(-h / lag);
+    const double mean_of_offset = lag / h * (1.0 - decay);  // mean of e^(-t/lag) over [0, h]
+    for (int i = 0; i < pieces; ++i) {
+      const double offset = spool_V_ - u_V;
+      system.u_V = u_V + offset * mean_of_offset;
+      IntegrateStickSlip(system, h, h, &state_, &motion_);
+      spool_V_ = u_V + offset * decay;
+    }
+  } else {
+    IntegrateStickSlip(system, duration_s, options_.max_step_s, &state_, &motion_);
+  }
   time_s_ += duration_s;
 }
 

@@ -69,6 +69,7 @@ py::dict Simulate(const py::object& gains_arg, const std::string& plant_kind, st
     options.sensors.position_span_m = plant_model.geometry.stroke_m;
     options.seed = seed;
     options.breakaway_ratio = model::BreakawayRatio(gains.model);
+    options.valve_lag_s = model::ValveLag(gains.model);  // the lag its flows were identified through
     plant = std::make_unique<model::ModelPlant>(plant_model, options);
   } else {
     rig::RigParams params = *rig_params;

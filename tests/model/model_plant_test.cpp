@@ -3,6 +3,9 @@
 #include "pneumo/model/model_plant.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -134,6 +137,79 @@ TEST(ModelPlant, NoisySensorsAreDeterministicForASeed) {
   // 16 bits over 1 MPa: a pressure reading is a multiple of the LSB.
   const double lsb = 1.0e6 / 65535.0;
   EXPECT_NEAR(std::remainder(ma.p_P_Pa, lsb), 0.0, 1e-6);
+}
+
+// The spools' lag: the plant against an independent integration of the five-state system
+// (p_P, p_N and the spool x, dx/dt = (u - x) / T, with a fine RK4 step), the carriage held by a
+// friction it cannot break, under a ZOH input that reverses through null (psi+ and psi-).
+TEST(ModelPlant, SpoolLagMatchesAFineIntegrationOfTheSpoolsOwnEquation) {
+  Model m = test::PaperModel();
+  m.mechanics.dry_friction_N = 1e6;
+  const double lag = 2e-3, Ts = 0.004;
+  ModelPlantOptions o = Ideal(1e-3);
+  o.valve_lag_s = lag;
+  ModelPlant lagged(m, o), unlagged(m, Ideal(1e-3));
+  lagged.Reset(0.0);
+  unlagged.Reset(0.0);
+  const ActuatorParams<double> a = ParamsOf(m);
+  State x = RestState(m, 0.0);
+  double spool = 0.0;
+  const auto rate = [&](const State& s, double spool_V) {
+    State d = Derivative(a, spool_V, State{s.p_P_Pa, s.p_N_Pa, 0.0, s.y_m}, 0.0);
+    d.v_m_s = d.y_m = 0.0;
+    return d;
+  };
+  const auto axpy = [](const State& s, double h, const State& d) {
+    return State{s.p_P_Pa + h * d.p_P_Pa, s.p_N_Pa + h * d.p_N_Pa, s.v_m_s, s.y_m};
+  };
+  double max_error = 0.0, max_lag_effect = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    const double u = k % 10 < 5 ? 3.0 : -2.0;  // 20 ms steps either way
+    const int fine = 400;
+    const double h = Ts / fine;
+    for (int i = 0; i < fine; ++i) {  // RK4 of (p_P, p_N, x)
+      const auto sr = [&](double xs) { return (u - xs) / lag; };
+      const State k1 = rate(x, spool);
+      const double s1 = sr(spool);
+      const State k2 = rate(axpy(x, 0.5 * h, k1), spool + 0.5 * h * s1);
+      const double s2 = sr(spool + 0.5 * h * s1);
+      const State k3 = rate(axpy(x, 0.5 * h, k2), spool + 0.5 * h * s2);
+      const double s3 = sr(spool + 0.5 * h * s2);
+      const State k4 = rate(axpy(x, h, k3), spool + h * s3);
+      const double s4 = sr(spool + h * s3);
+      x.p_P_Pa += h / 6 * (k1.p_P_Pa + 2 * k2.p_P_Pa + 2 * k3.p_P_Pa + k4.p_P_Pa);
+      x.p_N_Pa += h / 6 * (k1.p_N_Pa + 2 * k2.p_N_Pa + 2 * k3.p_N_Pa + k4.p_N_Pa);
+      spool += h / 6 * (s1 + 2 * s2 + 2 * s3 + s4);
+    }
+    lagged.Advance(u, Ts);
+    unlagged.Advance(u, Ts);
+    const State p = lagged.true_state(), q = unlagged.true_state();
+    EXPECT_EQ(p.y_m, 0.0);
+    max_error = std::max({max_error, std::abs(p.p_P_Pa - x.p_P_Pa), std::abs(p.p_N_Pa - x.p_N_Pa)});
+    max_lag_effect = std::max(max_lag_effect, std::abs(q.p_P_Pa - x.p_P_Pa));
+  }
+  // The pressure sensor's noise is ~1 kPa; the lag itself moves the pressures by far more.
+  EXPECT_LT(max_error, 100.0);
+  EXPECT_GT(max_lag_effect, 5000.0);
+  std::printf("spool lag 2 ms: max pressure error %.3g Pa against a fine integration; the lag "
+              "moves them by up to %.3g Pa\n", max_error, max_lag_effect);
+}
+
+TEST(ModelPlant, ValveLagIsTheOneTheModelsFlowsWereIdentifiedThrough) {
+  Model m = test::PaperModel();
+  EXPECT_EQ(ValveLag(m), 0.0);  // the model does not say
+  m.fit = {{"valve_lag", {{"lag_s", 0.0018}, {"estimated", true}}}};
+  EXPECT_EQ(ValveLag(m), 0.0018);
+  for (const nlohmann::json& bad : {nlohmann::json(-1e-3), nlohmann::json(0.5), nlohmann::json("2 ms"),
+                                   nlohmann::json(nullptr)}) {
+    m.fit["valve_lag"]["lag_s"] = bad;
+    try {
+      ValveLag(m);
+      ADD_FAILURE() << bad.dump() << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("fit.valve_lag.lag_s"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

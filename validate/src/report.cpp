@@ -253,7 +253,8 @@ ReportOutcome WriteReport(const std::string& dir, const ValidationResult& r, con
   md << "| command | `" << options.command_line << "` |\n";
   md << "| plant | " << ToString(sc.plant)
      << (sc.plant == PlantKind::kModel ? " (eq. 1-4, Coulomb stick-slip breaking loose at " +
-                                             F("%.3g", model::BreakawayRatio(sc.gains.model)) + " x Coulomb, RK4 " +
+                                             F("%.3g", model::BreakawayRatio(sc.gains.model)) + " x Coulomb, spool lag " +
+                                             F("%.3g ms", 1e3 * model::ValveLag(sc.gains.model)) + ", RK4 " +
                                              F("%.3g ms", 1e3 * sc.model_max_step_s) + ")"
                                        : " (virtual rig: ISO 6358 valves with spool lag and leakage, Stribeck stick-slip, end stops)")
      << " |\n";

@@ -51,6 +51,7 @@ std::unique_ptr<model::Plant> MakePlant(const Scenario& scenario, const model::P
     options.seed = sensor_seed;
     // The stiction identify measured, relative to each sample's own Coulomb level.
     options.breakaway_ratio = model::BreakawayRatio(scenario.gains.model);
+    options.valve_lag_s = model::ValveLag(scenario.gains.model);  // the lag its flows were identified through
     return std::make_unique<model::ModelPlant>(model::Perturbed(scenario.gains.model, p), options);
   }
   rig::RigParams params = ScaledRig(scenario.rig, scenario.gains.model.mechanics.mass_kg, p);

@@ -23,12 +23,21 @@ struct ModelPlantOptions {
   // Stiction: the force that breaks a stuck carriage loose, as a multiple (>= 1) of the truth's
   // Coulomb level. Real cylinders stick harder than they slide (the virtual rig: 30 N / 20 N).
   double breakaway_ratio{1.0};
+  // First-order lag of the valves' spools [s]: the flow functions see the spool x, with
+  // dx/dt = (u - x) / lag, not u (0: u itself). Identify's flows are static functions of x
+  // when it put the logs' u through a lag (ValveLag), and so is a servovalve on a rig.
+  double valve_lag_s{0.0};
 };
 
 // The stiction a model's identification measured: fit.breakaway_friction_N / dry_friction_N
 // (identify writes it from the holding force the logs show while the carriage is stuck), at
 // least 1; 1 when the model does not say.
 double BreakawayRatio(const Model& model);
+
+// The spool lag a model's flows were identified through: fit.valve_lag.lag_s (identify writes
+// it, estimated or given), 0 when the model does not say. Throws std::invalid_argument for a
+// value that is not a lag in [0, 0.1] s.
+double ValveLag(const Model& model);
 
 class ModelPlant final : public Plant {
  public:
@@ -66,6 +75,7 @@ class ModelPlant final : public Plant {
   ModelPlantOptions options_;
   Sensors sensors_;
   State state_{};
+  double spool_V_{};  // the spool's position, in volts of u (valve_lag_s > 0)
   Motion motion_{Motion::kStuck};
   double time_s_{};
 };

@@ -4,7 +4,9 @@
 // Model plant: model::ModelPlant on model::Perturbed(gains.model, p): mass, viscous and dry
 // friction, and the flow polynomials phi, psi of each chamber scaled by the factors of p; noisy,
 // 16-bit quantized sensors seeded per sample; a stuck carriage breaks loose at
-// model::BreakawayRatio(gains.model) times its Coulomb level (the stiction identify measured).
+// model::BreakawayRatio(gains.model) times its Coulomb level (the stiction identify measured);
+// the valves' spools lag u by model::ValveLag(gains.model), the lag the flows were identified
+// through (0 when the model does not say).
 // Rig plant: rig::VirtualRig (ISO 6358 valves with spool lag and leakage, Stribeck stick-slip,
 // end stops) with its parameters scaled by the same sample (ScaledRig below):
 //   mass_kg               = gains.model mass x p.mass (the same true-mass range as the model),
