@@ -23,7 +23,12 @@ State ModelPlant::System::Rate(const State& x, Motion motion) const {
     d.y_m = 0.0;
     return d;
   }
-  return Derivative(*params, u_V, x, Direction(motion) * dry_friction_N);
+  double friction = dry_friction_N;
+  if (stribeck_velocity_m_s > 0.0) {
+    const double r = x.v_m_s / stribeck_velocity_m_s;
+    friction += (breakaway_N - dry_friction_N) * std::exp(-r * r);
+  }
+  return Derivative(*params, u_V, x, Direction(motion) * friction);
 }
 
 double BreakawayRatio(const Model& model) {
@@ -47,6 +52,19 @@ double ValveLag(const Model& model) {
   return lag_s;
 }
 
+double StribeckVelocity(const Model& model) {
+  const nlohmann::json& fit = model.fit;
+  if (!fit.is_object() || !fit.contains("friction_rate") || !fit.at("friction_rate").is_object() ||
+      !fit.at("friction_rate").contains("stribeck_velocity_m_s"))
+    return 0.0;
+  const nlohmann::json& vs = fit.at("friction_rate").at("stribeck_velocity_m_s");
+  const double v = vs.is_number() ? vs.get<double>() : std::nan("");
+  if (!(v > 0.0 && v < 1.0))
+    throw std::invalid_argument("model fit.friction_rate.stribeck_velocity_m_s: " + vs.dump() +
+                                " is not a Stribeck velocity in (0, 1) m/s");
+  return v;
+}
+
 ModelPlant::ModelPlant(const Model& truth, const ModelPlantOptions& options)
     : truth_(truth),
       params_(ParamsOf(truth_)),
@@ -57,6 +75,8 @@ ModelPlant::ModelPlant(const Model& truth, const ModelPlantOptions& options)
   PNEUMO_THROW_UNLESS(options.breakaway_ratio >= 1.0, "ModelPlant: breakaway_ratio must be >= 1");
   PNEUMO_THROW_UNLESS(options.valve_lag_s >= 0.0 && options.valve_lag_s <= 0.1,
                       "ModelPlant: valve_lag_s in [0, 0.1] s");
+  PNEUMO_THROW_UNLESS(options.stribeck_velocity_m_s >= 0.0 && options.stribeck_velocity_m_s < 1.0,
+                      "ModelPlant: stribeck_velocity_m_s in [0, 1) m/s");
   Reset(0.0);
 }
 
@@ -78,7 +98,7 @@ Measurement ModelPlant::Measure() {
 void ModelPlant::Advance(double u_V, double duration_s) {
   System system{&params_, truth_.mechanics.dry_friction_N,
                 options_.breakaway_ratio * truth_.mechanics.dry_friction_N, u_V,
-                truth_.geometry.stroke_m};
+                truth_.geometry.stroke_m, options_.stribeck_velocity_m_s};
   const double lag = options_.valve_lag_s;
   if (lag > 0.0) {
     // The spool's exact response to the held u, over pieces of at most half the lag, each

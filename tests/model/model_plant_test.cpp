@@ -212,5 +212,44 @@ TEST(ModelPlant, ValveLagIsTheOneTheModelsFlowsWereIdentifiedThrough) {
   }
 }
 
+// Stribeck friction: sliding at v the friction is F_c (1 + (r - 1) exp(-(v / v_s)^2)), r the
+// breakaway ratio. At v = v_s the carriage decelerates by (r - 1) F_c / (e M) more than under
+// the Coulomb level alone; far above v_s by nothing more.
+TEST(ModelPlant, StribeckFrictionFallsFromTheBreakawayForceToTheCoulombLevel) {
+  const Model m = test::PaperModel();
+  const ActuatorParams<double> a = ParamsOf(m);
+  const double Fc = 20.0, r = 1.5, vs = 0.02;
+  const ModelPlant::System coulomb{&a, Fc, r * Fc, 1.0, m.geometry.stroke_m};
+  ModelPlant::System stribeck = coulomb;
+  stribeck.stribeck_velocity_m_s = vs;
+  State x = RestState(m, 0.0);
+  for (const double v : {vs, -vs, 10.0 * vs}) {
+    x.v_m_s = v;
+    const Motion motion = v > 0.0 ? Motion::kForward : Motion::kBackward;
+    const double extra = (r - 1.0) * Fc * std::exp(-(v / vs) * (v / vs)) / m.mechanics.mass_kg;
+    EXPECT_NEAR(coulomb.Rate(x, motion).v_m_s - stribeck.Rate(x, motion).v_m_s,
+                (v > 0.0 ? 1.0 : -1.0) * extra, 1e-12 * (1.0 + extra))
+        << "v " << v;
+  }
+}
+
+TEST(ModelPlant, StribeckVelocityIsTheOneIdentifyFitted) {
+  Model m = test::PaperModel();
+  EXPECT_EQ(StribeckVelocity(m), 0.0);  // the model does not say: the Coulomb level throughout
+  m.fit = {{"friction_rate", {{"stribeck_velocity_m_s", 0.0259}}}};
+  EXPECT_EQ(StribeckVelocity(m), 0.0259);
+  for (const nlohmann::json& bad : {nlohmann::json(0.0), nlohmann::json(-0.01), nlohmann::json(2.0),
+                                    nlohmann::json("fast")}) {
+    m.fit["friction_rate"]["stribeck_velocity_m_s"] = bad;
+    try {
+      StribeckVelocity(m);
+      ADD_FAILURE() << bad.dump() << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("fit.friction_rate.stribeck_velocity_m_s"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pneumo::model

@@ -27,6 +27,10 @@ struct ModelPlantOptions {
   // dx/dt = (u - x) / lag, not u (0: u itself). Identify's flows are static functions of x
   // when it put the logs' u through a lag (ValveLag), and so is a servovalve on a rig.
   double valve_lag_s{0.0};
+  // Stribeck friction: sliding at speed |v| the friction is F_c (1 + (breakaway_ratio - 1)
+  // exp(-(v / v_s)^2)), falling from the breakaway force to the Coulomb level F_c; 0: F_c at
+  // every speed. Identify fits v_s to the friction the logs show (StribeckVelocity).
+  double stribeck_velocity_m_s{0.0};
 };
 
 // The stiction a model's identification measured: fit.breakaway_friction_N / dry_friction_N
@@ -38,6 +42,11 @@ double BreakawayRatio(const Model& model);
 // it, estimated or given), 0 when the model does not say. Throws std::invalid_argument for a
 // value that is not a lag in [0, 0.1] s.
 double ValveLag(const Model& model);
+
+// The Stribeck velocity identify fitted to the sliding friction the logs show
+// (fit.friction_rate.stribeck_velocity_m_s), 0 when the model does not say. Throws
+// std::invalid_argument for a value that is not a positive speed under 1 m/s.
+double StribeckVelocity(const Model& model);
 
 class ModelPlant final : public Plant {
  public:
@@ -62,6 +71,7 @@ class ModelPlant final : public Plant {
     double breakaway_N;
     double u_V;
     double stroke_m;
+    double stribeck_velocity_m_s{0.0};  // 0: the Coulomb level at every speed
     State Rate(const State& x, Motion motion) const;
     double DriveForce(const State& x) const { return model::DriveForce(*params, x); }
     double BreakawayForce(const State&) const { return breakaway_N; }
