@@ -485,23 +485,27 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
   const std::vector<double> cv_rms = r.degree_cv_rms;
   const int chosen = r.flow_degree;
   IdentifyOptions lower = options;
+  std::string note;  // every lowered degree's weak coefficients
   while (WeakOnlyInHighFlowCoefficients(r) && r.flow_degree > 1) {
     std::string weak;
     for (const WeakDirection& w : r.weak_directions)
       for (const auto& c : w.components)
         if (weak.find(c.first) == std::string::npos) weak += (weak.empty() ? "" : ", ") + c.first;
     const int from = r.flow_degree;
+    note += (note.empty() ? "" : "; ") + std::string("degree ") + std::to_string(from) +
+            " rank deficient in " + weak;
     lower.max_flow_degree = from - 1;
     r = IdentifyOnce(logs, initial, flows, lower, validation_logs);
     r.degree_cv_rms = cv_rms;
     r.flow_degree_lowered_from = chosen;
-    r.flow_degree_note += (r.flow_degree_note.empty() ? "" : "; ") + std::string("degree ") +
-                          std::to_string(from) + " rank deficient in " + weak;
+    r.flow_degree_note = note;
   }
   if (r.flow_degree_lowered_from != 0 && r.model.fit.is_object()) {
     const nlohmann::json fit = ResultToJson(r).at("fit");
     r.model.fit["degree_cv_rms"] = fit.at("degree_cv_rms");
     r.model.fit["flow_degree_lowered"] = fit.at("flow_degree_lowered");
+    if (r.model.provenance.contains("options"))  // what was asked, not the lowered bound
+      r.model.provenance["options"]["max_flow_degree"] = options.max_flow_degree;
   }
   return r;
 }
@@ -666,11 +670,10 @@ IdentifyResult IdentifyFittingLagFirst(const std::vector<NamedLog>& logs,
   first.coverage.enabled = false;
   if (first.dead_volumes == DeadVolumes::kAuto) first.dead_volumes = DeadVolumes::kFixed;
   const IdentifyResult pass = IdentifyDeadVolumes(logs, initial, flows, first, {});
-  if (pass.status == IdentifyStatus::kInvalidInput ||
-      pass.status == IdentifyStatus::kInsufficientExcitation)
-    return pass;  // the final fit would fail the same way
   IdentifyOptions final_options = options;
-  const bool found = pass.valve_lag_estimated && std::isfinite(pass.valve_lag_s);
+  // A pass that did not converge (or failed) gives no start: the final fit starts where asked.
+  const bool found = pass.status == IdentifyStatus::kConverged && pass.valve_lag_estimated &&
+                     std::isfinite(pass.valve_lag_s);
   if (found) final_options.valve_lag_s = std::clamp(pass.valve_lag_s, 0.0, detail::kLargestValveLagS);
   IdentifyResult r = IdentifyDeadVolumes(logs, initial, flows, final_options, validation_logs);
   if (!found) return r;  // the first pass did not reach the lag: started where asked
@@ -679,6 +682,7 @@ IdentifyResult IdentifyFittingLagFirst(const std::vector<NamedLog>& logs,
     r.model.fit["valve_lag"] = ResultToJson(r).at("fit").at("valve_lag");
   if (r.model.provenance.contains("options")) {  // what was asked: the start before the pass
     auto& o = r.model.provenance["options"];
+    o["valve_lag_s"] = options.valve_lag_s;  // as asked (the final fit started at the pass's)
     o["valve_lag_start_s"] = options.valve_lag_s > 0.0 ? options.valve_lag_s : 2e-3;
     o["valve_lag_first_pass_degree"] = first.flow_degree;
     o["valve_lag_first_pass_s"] = pass.valve_lag_s;

@@ -133,6 +133,7 @@ TEST(ValveLagFit, EstimatesTheRigsLagWithTheModel) {
     EXPECT_FALSE(lag_json.at("at_range_end").get<bool>());
     EXPECT_EQ(r.model.provenance.at("options").at("valve_lag_estimate"), "joint");
     EXPECT_EQ(r.model.provenance.at("options").at("valve_lag_start_s").get<double>(), 0.002);
+    EXPECT_EQ(r.model.provenance.at("options").at("valve_lag_s").get<double>(), 0.0);  // as asked
     // The first pass at flow degree 2, where the degree was then chosen: near the rig's lag too.
     ASSERT_TRUE(std::isfinite(r.valve_lag_first_pass_s));
     EXPECT_NEAR(r.valve_lag_first_pass_s, lag_s, 0.5e-3);

@@ -123,6 +123,11 @@ Row Measure(const Config& c, bool with_holds, Lag lag_mode) {
   if (r.flow_degree_lowered_from != 0) {
     EXPECT_EQ(r.model.fit.at("flow_degree_lowered").at("from").get<int>(), r.flow_degree_lowered_from);
     EXPECT_EQ(r.model.fit.at("flow_degree").get<int>(), r.flow_degree);
+    // The degree given up is named with its weak coefficients (the cross-validation's choice
+    // below it may skip degrees).
+    EXPECT_EQ(r.flow_degree_note.rfind("degree " + std::to_string(r.flow_degree_lowered_from) +
+                                       " rank deficient in ", 0), 0u) << r.flow_degree_note;
+    EXPECT_EQ(r.model.provenance.at("options").at("max_flow_degree").get<int>(), options.max_flow_degree);
   }
   row.fit_P = r.validation.at(0).p_P_fit_percent;
   row.fit_N = r.validation.at(0).p_N_fit_percent;
@@ -215,8 +220,8 @@ TEST(HeldOutFidelity, Rig32x20SevenBarBothValvesBenched) {
 }
 
 // Goal missed on the PRBS logs alone in the unbenched chamber N: 88.9 % against 94.5 % (5.6
-// points); with the holds log within 1.2. With the lag fitted on the PRBS logs: degree 5 and 4
-// rank deficient in chamber N's z2-z4, lowered to 3; held-out p_P 7.4 points short (88.6 %
+// points); with the holds log within 1.2. With the lag fitted on the PRBS logs: degree 5 rank
+// deficient in chamber N's z2-z4, lowered to 3 (the cross-validation's choice among 1-4); held-out p_P 7.4 points short (88.6 %
 // against 96.0 %; at the rig's own 2 ms, fixed, 82.7 %: README).
 TEST(HeldOutFidelity, Rig32x20SevenBarOneValveBenched) {
   Check({"32/20 mm, 0.5 m, 7 bar, lag 2 ms, P benched", Rig(0.032, 0.020, 0.5, 7.0, 0.002),
