@@ -552,6 +552,16 @@ const char* ToString(DeadVolumes mode) {
 
 namespace {
 
+// A fit that only serves another (a lag candidate, a first pass): no covariance, no coverage,
+// and dead volumes `auto` fixed (their own decision belongs to the final fit).
+IdentifyOptions AuxiliaryFitOptions(const IdentifyOptions& options) {
+  IdentifyOptions o = options;
+  o.compute_covariance = false;
+  o.coverage.enabled = false;
+  if (o.dead_volumes == DeadVolumes::kAuto) o.dead_volumes = DeadVolumes::kFixed;
+  return o;
+}
+
 // The spool lag, when asked to estimate it: a fit at each lag of 0, 1, ..., 6 ms and then at the
 // best one's +-0.5 ms (no covariance, no coverage, dead volumes `auto` fixed), scored by the
 // logs' simulated-pressure fit (mean % of both chambers, the pressure equations driven by the
@@ -564,11 +574,8 @@ IdentifyResult IdentifyEstimatingLag(const std::vector<NamedLog>& logs,
                                      const std::vector<NamedFlow>& flows,
                                      const IdentifyOptions& options,
                                      const std::vector<NamedLog>& validation_logs) {
-  IdentifyOptions scan = options;
+  IdentifyOptions scan = AuxiliaryFitOptions(options);
   scan.estimate_valve_lag = false;
-  scan.compute_covariance = false;
-  scan.coverage.enabled = false;
-  if (scan.dead_volumes == DeadVolumes::kAuto) scan.dead_volumes = DeadVolumes::kFixed;
   constexpr int kLargestCandidateMs = 6;
   std::vector<std::pair<double, double>> scores;  // the candidates that fitted: (lag, score)
   std::optional<double> best;
@@ -664,11 +671,8 @@ IdentifyResult IdentifyFittingLagFirst(const std::vector<NamedLog>& logs,
                                        const std::vector<NamedFlow>& flows,
                                        const IdentifyOptions& options,
                                        const std::vector<NamedLog>& validation_logs) {
-  IdentifyOptions first = options;
+  IdentifyOptions first = AuxiliaryFitOptions(options);
   first.flow_degree = std::min(options.valve_lag_first_pass_degree, options.max_flow_degree);
-  first.compute_covariance = false;
-  first.coverage.enabled = false;
-  if (first.dead_volumes == DeadVolumes::kAuto) first.dead_volumes = DeadVolumes::kFixed;
   const IdentifyResult pass = IdentifyDeadVolumes(logs, initial, flows, first, {});
   IdentifyOptions final_options = options;
   // A pass that did not converge (or failed) gives no start: the final fit starts where asked.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "pneumo/model/errors.hpp"
 
@@ -39,30 +40,34 @@ double BreakawayRatio(const Model& model) {
   return std::isfinite(ratio) ? std::max(1.0, ratio) : 1.0;
 }
 
-double ValveLag(const Model& model) {
+namespace {
+
+// A number identify wrote into the model's fit block, fit.<block>.<key>; 0 when the model does
+// not say. Throws naming it when it is not `valid` (a NaN for anything but a number).
+double FitNumber(const Model& model, const char* block, const char* key, bool (*valid)(double),
+                 const char* what) {
   const nlohmann::json& fit = model.fit;
-  if (!fit.is_object() || !fit.contains("valve_lag") || !fit.at("valve_lag").is_object() ||
-      !fit.at("valve_lag").contains("lag_s"))
+  if (!fit.is_object() || !fit.contains(block) || !fit.at(block).is_object() ||
+      !fit.at(block).contains(key))
     return 0.0;
-  const nlohmann::json& lag = fit.at("valve_lag").at("lag_s");
-  const double lag_s = lag.is_number() ? lag.get<double>() : std::nan("");
-  if (!(lag_s >= 0.0 && lag_s <= 0.1))
-    throw std::invalid_argument("model fit.valve_lag.lag_s: " + lag.dump() +
-                                " is not a spool lag in [0, 0.1] s");
-  return lag_s;
+  const nlohmann::json& field = fit.at(block).at(key);
+  const double x = field.is_number() ? field.get<double>() : std::nan("");
+  if (!valid(x))
+    throw std::invalid_argument(std::string("model fit.") + block + "." + key + ": " +
+                                field.dump() + " is not " + what);
+  return x;
+}
+
+}  // namespace
+
+double ValveLag(const Model& model) {
+  return FitNumber(model, "valve_lag", "lag_s", [](double x) { return x >= 0.0 && x <= 0.1; },
+                   "a spool lag in [0, 0.1] s");
 }
 
 double StribeckVelocity(const Model& model) {
-  const nlohmann::json& fit = model.fit;
-  if (!fit.is_object() || !fit.contains("friction_rate") || !fit.at("friction_rate").is_object() ||
-      !fit.at("friction_rate").contains("stribeck_velocity_m_s"))
-    return 0.0;
-  const nlohmann::json& vs = fit.at("friction_rate").at("stribeck_velocity_m_s");
-  const double v = vs.is_number() ? vs.get<double>() : std::nan("");
-  if (!(v > 0.0 && v < 1.0))
-    throw std::invalid_argument("model fit.friction_rate.stribeck_velocity_m_s: " + vs.dump() +
-                                " is not a Stribeck velocity in (0, 1) m/s");
-  return v;
+  return FitNumber(model, "friction_rate", "stribeck_velocity_m_s",
+                   [](double x) { return x > 0.0 && x < 1.0; }, "a Stribeck velocity in (0, 1) m/s");
 }
 
 ModelPlant::ModelPlant(const Model& truth, const ModelPlantOptions& options)
