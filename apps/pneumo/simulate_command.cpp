@@ -63,13 +63,9 @@ int RunSimulate(const SimulateArgs& args) {
   model::Model plant_model = gains.model;
   if (args.plant == "model") {
     if (args.mass_kg) plant_model.mechanics.mass_kg = *args.mass_kg;
-    model::ModelPlantOptions options;
-    options.sample_time_s = Ts;
+    model::ModelPlantOptions options = model::PlantOptionsOf(gains.model, Ts);
     options.sensors.ideal = args.ideal_sensors;
-    options.sensors.position_span_m = plant_model.geometry.stroke_m;
     options.seed = args.seed;
-    options.breakaway_ratio = model::BreakawayRatio(gains.model);
-    options.valve_lag_s = model::ValveLag(gains.model);  // the lag its flows were identified through
     plant = std::make_unique<model::ModelPlant>(plant_model, options);
   } else {
     rig::RigParams params = *rig_params;

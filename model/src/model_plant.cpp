@@ -70,6 +70,15 @@ double StribeckVelocity(const Model& model) {
                    [](double x) { return x > 0.0 && x < 1.0; }, "a Stribeck velocity in (0, 1) m/s");
 }
 
+ModelPlantOptions PlantOptionsOf(const Model& model, double sample_time_s) {
+  ModelPlantOptions o;
+  o.sample_time_s = sample_time_s;
+  o.sensors.position_span_m = model.geometry.stroke_m;
+  o.breakaway_ratio = BreakawayRatio(model);
+  o.valve_lag_s = ValveLag(model);  // the lag its flows were identified through
+  return o;
+}
+
 ModelPlant::ModelPlant(const Model& truth, const ModelPlantOptions& options)
     : truth_(truth),
       params_(ParamsOf(truth_)),

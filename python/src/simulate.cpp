@@ -63,13 +63,9 @@ py::dict Simulate(const py::object& gains_arg, const std::string& plant_kind, st
   model::Model plant_model = gains.model;
   if (plant_kind == "model") {
     if (mass_kg) plant_model.mechanics.mass_kg = *mass_kg;
-    model::ModelPlantOptions options;
-    options.sample_time_s = Ts;
+    model::ModelPlantOptions options = model::PlantOptionsOf(gains.model, Ts);
     options.sensors.ideal = ideal_sensors;
-    options.sensors.position_span_m = plant_model.geometry.stroke_m;
     options.seed = seed;
-    options.breakaway_ratio = model::BreakawayRatio(gains.model);
-    options.valve_lag_s = model::ValveLag(gains.model);  // the lag its flows were identified through
     plant = std::make_unique<model::ModelPlant>(plant_model, options);
   } else {
     rig::RigParams params = *rig_params;

@@ -251,5 +251,23 @@ TEST(ModelPlant, StribeckVelocityIsTheOneIdentifyFitted) {
   }
 }
 
+// What a model's identification measured reaches the plant that stands for it.
+TEST(ModelPlant, PlantOptionsOfAModelCarryItsStictionAndSpoolLag) {
+  Model m = test::PaperModel();
+  const ModelPlantOptions bare = PlantOptionsOf(m, 0.002);
+  EXPECT_EQ(bare.sample_time_s, 0.002);
+  EXPECT_EQ(bare.sensors.position_span_m, m.geometry.stroke_m);
+  EXPECT_EQ(bare.breakaway_ratio, 1.0);  // the model does not say: sticks at the Coulomb level
+  EXPECT_EQ(bare.valve_lag_s, 0.0);
+  m.mechanics.dry_friction_N = 20.0;
+  m.fit = {{"breakaway_friction_N", 30.0},
+           {"valve_lag", {{"lag_s", 0.0018}}},
+           {"friction_rate", {{"stribeck_velocity_m_s", 0.0259}}}};
+  const ModelPlantOptions o = PlantOptionsOf(m, 0.004);
+  EXPECT_DOUBLE_EQ(o.breakaway_ratio, 1.5);
+  EXPECT_EQ(o.valve_lag_s, 0.0018);
+  EXPECT_EQ(o.stribeck_velocity_m_s, 0.0);  // off: not yet the default (README)
+}
+
 }  // namespace
 }  // namespace pneumo::model

@@ -44,14 +44,10 @@ std::unique_ptr<model::Plant> MakePlant(const Scenario& scenario, const model::P
                                         std::uint64_t sensor_seed) {
   const double Ts = scenario.gains.controller.sample_time_s;
   if (scenario.plant == PlantKind::kModel) {
-    model::ModelPlantOptions options;
-    options.sample_time_s = Ts;
+    // The stiction identify measured (relative to each sample's own Coulomb level) and its lag.
+    model::ModelPlantOptions options = model::PlantOptionsOf(scenario.gains.model, Ts);
     options.max_step_s = scenario.model_max_step_s;
-    options.sensors.position_span_m = scenario.gains.model.geometry.stroke_m;
     options.seed = sensor_seed;
-    // The stiction identify measured, relative to each sample's own Coulomb level.
-    options.breakaway_ratio = model::BreakawayRatio(scenario.gains.model);
-    options.valve_lag_s = model::ValveLag(scenario.gains.model);  // the lag its flows were identified through
     return std::make_unique<model::ModelPlant>(model::Perturbed(scenario.gains.model, p), options);
   }
   rig::RigParams params = ScaledRig(scenario.rig, scenario.gains.model.mechanics.mass_kg, p);

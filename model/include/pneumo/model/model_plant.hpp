@@ -48,6 +48,12 @@ double ValveLag(const Model& model);
 // std::invalid_argument for a value that is not a positive speed under 1 m/s.
 double StribeckVelocity(const Model& model);
 
+// The plant a model describes, as validate, simulate and Python's simulate run it: sampled at
+// sample_time_s, the position sensor spanning the stroke, with the stiction (BreakawayRatio)
+// and the spool lag (ValveLag) the model's identification measured. Stribeck friction stays off
+// (stribeck_velocity_m_s 0): README, identify, on why it is not yet the default.
+ModelPlantOptions PlantOptionsOf(const Model& model, double sample_time_s);
+
 class ModelPlant final : public Plant {
  public:
   ModelPlant(const Model& truth, const ModelPlantOptions& options);
