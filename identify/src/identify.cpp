@@ -15,6 +15,7 @@
 #include "output_error.hpp"
 #include "pneumo/identify/report.hpp"
 #include "pneumo/model/errors.hpp"
+#include "pneumo/model/json_io.hpp"
 #include "signals.hpp"
 #include "simulate.hpp"
 #include "friction_rate.hpp"
@@ -638,7 +639,17 @@ IdentifyResult IdentifyDeadVolumes(const std::vector<NamedLog>& logs, const mode
   free_options.dead_volumes = DeadVolumes::kFree;
   IdentifyResult free = IdentifyWith(logs, initial, flows, free_options, validation_logs);
   const VolumeSpread s = SpreadOfVolumes(free);
-  const bool determined = free.ok() && !s.in_weak_direction &&
+  // A free fit can trade the volumes against a flow where no data reach (psi < 0 near supply,
+  // one log without a bench): a model every reader refuses determines nothing.
+  std::string unreadable;
+  if (free.ok()) {
+    try {
+      (void)model::ModelFromJson(model::ToJson(free.model), "pneumo.model/1");
+    } catch (const std::exception& e) {
+      unreadable = e.what();
+    }
+  }
+  const bool determined = free.ok() && unreadable.empty() && !s.in_weak_direction &&
                           s.rel_sd[0] < options.dead_volume_max_rel_sd &&
                           s.rel_sd[1] < options.dead_volume_max_rel_sd;
   const std::string spread = "sd " + Percent(s.rel_sd[0]) + " / " + Percent(s.rel_sd[1]);
@@ -655,7 +666,9 @@ IdentifyResult IdentifyDeadVolumes(const std::vector<NamedLog>& logs, const mode
     r.dead_volumes_note =
         std::string(fixed_at) + ": the logs do not determine them (" + spread +
         (s.in_weak_direction ? ", in a poorly identifiable direction" : "") +
-        (free.ok() ? "" : std::string(", the fit with them free: ") + ToString(free.status)) + ")";
+        (free.ok() ? "" : std::string(", the fit with them free: ") + ToString(free.status)) +
+        (unreadable.empty() ? "" : "; the fit with them free breaks " + unreadable) +
+        ")";
   }
   r.model.fit["dead_volumes"] = {{"mode", "auto"},
                                  {"estimated", r.dead_volumes_estimated},

@@ -90,6 +90,27 @@ TEST(IdentifyCommand, AModelItsReaderWouldRefuseIsNotWritten) {
   EXPECT_FALSE(std::filesystem::exists(dir / "model.json"));
 }
 
+// --dead-volumes auto: one log and no bench, with the lag given, the fit with the volumes free
+// trades them against chamber N's psi_neg where no data reach (negative at 1 bar). That model
+// determines nothing, so auto keeps the initial volumes and says why.
+TEST(IdentifyCommand, AutoVolumesFallBackWhenTheFreeFitBreaksTheModelRules) {
+  const auto dir = TempDir();
+  const std::string common = kPneumo + " identify " + kData + "/logs/tracking_17kg.csv --initial " +
+                             kData + "/nominal_model.json --valve-lag-ms 2";
+  const Output free = RunCommand(common + " --dead-volumes free -o " + (dir / "free.json").string() + " 2>&1");
+  EXPECT_EQ(free.exit_code, 1) << free.out;
+  EXPECT_THAT(free.out, HasSubstr("psi must be positive"));
+  const Output r = RunCommand(common + " --dead-volumes auto -o " + (dir / "auto.json").string() + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const pneumo::model::Model m = pneumo::model::ReadModel((dir / "auto.json").string());
+  const pneumo::model::Model initial = pneumo::model::ReadModel(kData + "/nominal_model.json");
+  EXPECT_FALSE(m.fit.at("dead_volumes").at("estimated").get<bool>());
+  EXPECT_THAT(m.fit.at("dead_volumes").at("note").get<std::string>(),
+              HasSubstr("the fit with them free breaks pneumo.model/1"));
+  EXPECT_EQ(m.geometry.dead_volume_P_m3, initial.geometry.dead_volume_P_m3);
+  EXPECT_EQ(m.geometry.dead_volume_N_m3, initial.geometry.dead_volume_N_m3);
+}
+
 TEST(IdentifyCommand, CoverageFollowsTrajectoryAndNoCoverageLeavesItOut) {
   const auto dir = TempDir();
   const std::string common = kPneumo + " identify " + kData + "/logs/tracking_17kg.csv --initial " +
