@@ -160,6 +160,12 @@ const char* ToString(IdentifyStatus status);
 // InitGoogleLogging()". For main(); `program` is argv[0].
 void InitSolverLogging(const char* program);
 
+// Each Ceres solve allocates its Jacobian afresh (tens of MB: 36 on issue 12's benchmark case),
+// which glibc maps and unmaps every time, page faults and zeroing included: 13 % of that
+// identification's wall time. For main(): keeps freed memory in the process for the next solve
+// (a process-wide malloc setting, so a library does not make it on its own). No-op off glibc.
+void KeepSolverMemory();
+
 // Fit figures of one log: NRMSE fit % = 100 (1 - |x_model - x| / |x - mean x|).
 struct LogFit {
   std::string name;
