@@ -197,6 +197,39 @@ void ApplyCoverage(IdentifyResult* r, const std::vector<PreparedLog>& prepared,
 }
 
 // One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
+// The poorly identifiable directions of `st`, each by its largest components (|c| >= 0.2).
+std::vector<WeakDirection> WeakDirectionsOf(const detail::Statistics& st,
+                                            const std::vector<std::string>& names) {
+  std::vector<WeakDirection> out;
+  for (const auto& [lambda, dir] : st.weak) {
+    WeakDirection w;
+    w.relative_eigenvalue = lambda;
+    std::vector<std::pair<std::string, double>> comp;
+    for (Eigen::Index i = 0; i < dir.size(); ++i)
+      if (std::abs(dir(i)) >= 0.2) comp.emplace_back(names[std::size_t(i)], dir(i));
+    std::sort(comp.begin(), comp.end(),
+              [](const auto& a, const auto& b) { return std::abs(a.second) > std::abs(b.second); });
+    if (comp.size() > 6) comp.resize(6);
+    w.components = std::move(comp);
+    out.push_back(std::move(w));
+  }
+  return out;
+}
+
+// Rank deficient only in flow coefficients of degree 2 and above: the degree the equation error
+// chose is more than the logs determine (one valve benched, PRBS logs: the unbenched chamber's
+// z2-z4 at degree 5), not a missing excitation (which leaves z0, z1 or the mechanics weak too).
+bool WeakOnlyInHighFlowCoefficients(const IdentifyResult& r) {
+  if (r.status != IdentifyStatus::kRankDeficient || r.weak_directions.empty()) return false;
+  for (const WeakDirection& w : r.weak_directions)
+    for (const auto& [name, component] : w.components) {
+      const auto z = name.rfind("_z");
+      const bool flow = name.rfind("phi_", 0) == 0 || name.rfind("psi_", 0) == 0;
+      if (!flow || z == std::string::npos || std::atoi(name.c_str() + z + 2) < 2) return false;
+    }
+  return true;
+}
+
 IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Model& initial,
                             const std::vector<NamedFlow>& flows, const IdentifyOptions& asked,
                             const std::vector<NamedLog>& validation_logs) {
@@ -295,6 +328,27 @@ IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Mode
   start.valve_lag_ms = 1e3 * options.valve_lag_s;
   // Owned here so that it goes before the logs are prepared again (its residuals point at them).
   auto fit = std::make_unique<detail::OutputErrorFit>(prepared, bench, initial, scaling, start, options);
+  // With the degree chosen from the data: when the information at the start is already singular
+  // in flow coefficients of degree >= 2 only, the fit ends so at its solution too (on all eight
+  // held-out configurations the two agree), so the degree is lowered without it (IdentifyWith).
+  // Probed from degree 4, where such a fit costs the most (issue 12's benchmark with the lag
+  // fitted: degree 5, 5.4 s of 11) and where the held-out fits were deficient; the probe costs
+  // ~0.15 s there, a tenth of a fit.
+  if (options.flow_degree == 0 && options.compute_covariance && ee.degree >= 4) {
+    std::vector<std::string> names;
+    for (const auto& p : prepared) names.push_back(p.name);
+    IdentifyResult probe;
+    probe.status = IdentifyStatus::kRankDeficient;
+    probe.weak_directions = WeakDirectionsOf(
+        fit->ComputeStatistics(), detail::ParameterNames(ee.degree, free_volumes, fit_lag, names));
+    if (WeakOnlyInHighFlowCoefficients(probe)) {
+      result.weak_directions = std::move(probe.weak_directions);
+      result.rank_deficient_at_start = true;
+      return fail(IdentifyStatus::kRankDeficient,
+                  "rank deficient at the start of the output-error fit, in flow coefficients of "
+                  "degree 2 and above only (not fitted)");
+    }
+  }
   const detail::SolveReport report = fit->Solve();
   const std::size_t segment_count = fit->segment_count();
   result.iterations = report.iterations;
@@ -355,18 +409,7 @@ IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Mode
     if (result.correlations.size() > options.max_correlations)
       result.correlations.resize(options.max_correlations);
   }
-  for (const auto& [lambda, dir] : st.weak) {
-    WeakDirection w;
-    w.relative_eigenvalue = lambda;
-    std::vector<std::pair<std::string, double>> comp;
-    for (Eigen::Index i = 0; i < dir.size(); ++i)
-      if (std::abs(dir(i)) >= 0.2) comp.emplace_back(names[std::size_t(i)], dir(i));
-    std::sort(comp.begin(), comp.end(),
-              [](const auto& a, const auto& b) { return std::abs(a.second) > std::abs(b.second); });
-    if (comp.size() > 6) comp.resize(6);
-    w.components = std::move(comp);
-    result.weak_directions.push_back(std::move(w));
-  }
+  result.weak_directions = WeakDirectionsOf(st, names);
 
   // 4. Fit figures, the box: u through the fitted lag from here on.
   if (fit_lag) {
@@ -462,20 +505,6 @@ IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Mode
 }
 
 
-// Rank deficient only in flow coefficients of degree 2 and above: the degree the equation error
-// chose is more than the logs determine (one valve benched, PRBS logs: the unbenched chamber's
-// z2-z4 at degree 5), not a missing excitation (which leaves z0, z1 or the mechanics weak too).
-bool WeakOnlyInHighFlowCoefficients(const IdentifyResult& r) {
-  if (r.status != IdentifyStatus::kRankDeficient || r.weak_directions.empty()) return false;
-  for (const WeakDirection& w : r.weak_directions)
-    for (const auto& [name, component] : w.components) {
-      const auto z = name.rfind("_z");
-      const bool flow = name.rfind("phi_", 0) == 0 || name.rfind("psi_", 0) == 0;
-      if (!flow || z == std::string::npos || std::atoi(name.c_str() + z + 2) < 2) return false;
-    }
-  return true;
-}
-
 // IdentifyOnce, the degree lowered while the fit is rank deficient only in the high-order flow
 // coefficients (the degree chosen from the data, not given).
 IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Model& initial,
@@ -494,7 +523,7 @@ IdentifyResult IdentifyWith(const std::vector<NamedLog>& logs, const model::Mode
         if (weak.find(c.first) == std::string::npos) weak += (weak.empty() ? "" : ", ") + c.first;
     const int from = r.flow_degree;
     note += (note.empty() ? "" : "; ") + std::string("degree ") + std::to_string(from) +
-            " rank deficient in " + weak;
+            " rank deficient in " + weak + (r.rank_deficient_at_start ? " (at the fit's start)" : "");
     lower.max_flow_degree = from - 1;
     r = IdentifyOnce(logs, initial, flows, lower, validation_logs);
     r.degree_cv_rms = cv_rms;

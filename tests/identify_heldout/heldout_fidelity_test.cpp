@@ -127,6 +127,9 @@ Row Measure(const Config& c, bool with_holds, Lag lag_mode) {
     // below it may skip degrees).
     EXPECT_EQ(r.flow_degree_note.rfind("degree " + std::to_string(r.flow_degree_lowered_from) +
                                        " rank deficient in ", 0), 0u) << r.flow_degree_note;
+    // Where it happens (degree 5, the unbenched chamber's z2-z4), the information at the fit's
+    // start is already singular: the degree is lowered without fitting it.
+    EXPECT_NE(r.flow_degree_note.find("(at the fit's start)"), std::string::npos) << r.flow_degree_note;
     EXPECT_EQ(r.model.provenance.at("options").at("max_flow_degree").get<int>(), options.max_flow_degree);
   }
   row.fit_P = r.validation.at(0).p_P_fit_percent;

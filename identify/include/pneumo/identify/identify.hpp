@@ -241,6 +241,9 @@ struct IdentifyResult {
   // at it was rank deficient only in flow coefficients of degree 2 and above; the note names them.
   int flow_degree_lowered_from{0};
   std::string flow_degree_note;
+  // Rank deficient already at the output-error fit's start (the equation error's estimate), only
+  // in flow coefficients of degree >= 2: the fit was not run (IdentifyWith lowers the degree).
+  bool rank_deficient_at_start{false};
   std::vector<double> degree_cv_rms;  // index d - 1 for degree d: CV simulated-pressure RMS [Pa]
   std::vector<LogFit> logs;
   std::vector<LogFit> validation;
