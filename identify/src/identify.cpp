@@ -714,6 +714,10 @@ IdentifyResult IdentifyFittingLagFirst(const std::vector<NamedLog>& logs,
                                        const IdentifyOptions& options,
                                        const std::vector<NamedLog>& validation_logs) {
   IdentifyOptions first = AuxiliaryFitOptions(options);
+  // The pass gives only the lag's start, and the final fit refines it: a relative cost change of
+  // 1e-5 leaves it within 1e-4 ms of where 1e-7 does, in half the iterations (issue 12's
+  // benchmark case: 27 instead of 61).
+  first.function_tolerance = std::max(options.function_tolerance, 1e-5);
   first.flow_degree = std::min(options.valve_lag_first_pass_degree, options.max_flow_degree);
   const IdentifyResult pass = IdentifyDeadVolumes(logs, initial, flows, first, {});
   IdentifyOptions final_options = options;
