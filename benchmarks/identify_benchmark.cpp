@@ -52,7 +52,7 @@ BENCHMARK(BM_IdentifySixtySecondLog)
 
 // Issue 12's case: a 32/20 mm cylinder of 0.5 m stroke at 7 bar, two 60 s logs (P control and
 // PRBS dither, 17 and 27 kg) and the flow bench of valve P only, flow degree chosen by
-// cross-validation. Target: under 2 s on 2 cores (8.4 s of solver time when filed; 1.59-1.70 s).
+// cross-validation. Target: under 2 s on 2 cores (8.4 s of solver time when filed; 1.48-1.80 s).
 void BM_IdentifyTwoLogsOneBenchedValve(benchmark::State& state) {
   rig::RigParams params = rig::DefaultRigParams();
   params.geometry.area_P_m2 = M_PI * 0.016 * 0.016;

@@ -193,6 +193,8 @@ int RunIdentify(const IdentifyArgs& args) {
                   1e3 * result.valve_lag_sd_s);
       if (std::isfinite(result.valve_lag_first_pass_s))
         std::printf("; the degree chosen at a first pass's %.3g ms", 1e3 * result.valve_lag_first_pass_s);
+      if (!result.valve_lag_first_pass_note.empty())
+        std::printf("; %s", result.valve_lag_first_pass_note.c_str());
       std::printf(")%s\n",
                   result.valve_lag_at_range_end ? "; at the fit's bound, the lag may be longer" : "");
     } else if (result.valve_lag_estimated) {

@@ -13,7 +13,7 @@
 int main(int argc, char** argv) {
   pneumo::apps::ProcessGroup group(&argc, &argv);  // MPI ranks under mpirun, else this process
   pneumo::identify::InitSolverLogging(argv[0]);
-  pneumo::identify::KeepSolverMemory();  // identify's fits: 13 % faster
+  pneumo::identify::KeepSolverMemory();  // identify's solves: no page faults on each Jacobian
   // A Ctrl-C or a kill while an output is being written leaves no temporary file behind.
   pneumo::model::RemoveTemporaryFilesOnSignals();
   CLI::App app{"pneumo " PNEUMO_VERSION

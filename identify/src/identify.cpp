@@ -196,7 +196,6 @@ void ApplyCoverage(IdentifyResult* r, const std::vector<PreparedLog>& prepared,
   r->box = detail::WidenForCoverage(r->box, r->model, phi_absolute, &r->coverage, o);
 }
 
-// One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
 // The poorly identifiable directions of `st`, each by its largest components (|c| >= 0.2).
 std::vector<WeakDirection> WeakDirectionsOf(const detail::Statistics& st,
                                             const std::vector<std::string>& names) {
@@ -221,15 +220,18 @@ std::vector<WeakDirection> WeakDirectionsOf(const detail::Statistics& st,
 // z2-z4 at degree 5), not a missing excitation (which leaves z0, z1 or the mechanics weak too).
 bool WeakOnlyInHighFlowCoefficients(const IdentifyResult& r) {
   if (r.status != IdentifyStatus::kRankDeficient || r.weak_directions.empty()) return false;
-  for (const WeakDirection& w : r.weak_directions)
+  for (const WeakDirection& w : r.weak_directions) {
+    if (w.components.empty()) return false;  // no component of 0.2 or more: nothing to name
     for (const auto& [name, component] : w.components) {
       const auto z = name.rfind("_z");
       const bool flow = name.rfind("phi_", 0) == 0 || name.rfind("psi_", 0) == 0;
       if (!flow || z == std::string::npos || std::atoi(name.c_str() + z + 2) < 2) return false;
     }
+  }
   return true;
 }
 
+// One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
 IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Model& initial,
                             const std::vector<NamedFlow>& flows, const IdentifyOptions& asked,
                             const std::vector<NamedLog>& validation_logs) {
@@ -337,10 +339,15 @@ IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Mode
   if (options.flow_degree == 0 && options.compute_covariance && ee.degree >= 4) {
     std::vector<std::string> names;
     for (const auto& p : prepared) names.push_back(p.name);
+    // Weighted by the residual scales the fit is built with (each channel's noise floor; Solve
+    // then raises them to the residuals' level). Raised first, the probe also fired on a fit
+    // (one log, no bench, volumes free) whose solution is full rank: it stays on the weights
+    // with which it agreed on every held-out fit.
     IdentifyResult probe;
     probe.status = IdentifyStatus::kRankDeficient;
-    probe.weak_directions = WeakDirectionsOf(
-        fit->ComputeStatistics(), detail::ParameterNames(ee.degree, free_volumes, fit_lag, names));
+    probe.weak_directions =
+        WeakDirectionsOf(fit->ComputeStatistics(/*with_covariance=*/false),
+                         detail::ParameterNames(ee.degree, free_volumes, fit_lag, names));
     if (WeakOnlyInHighFlowCoefficients(probe)) {
       result.weak_directions = std::move(probe.weak_directions);
       result.rank_deficient_at_start = true;
@@ -673,7 +680,7 @@ IdentifyResult IdentifyDeadVolumes(const std::vector<NamedLog>& logs, const mode
   std::string unreadable;
   if (free.ok()) {
     try {
-      (void)model::ModelFromJson(model::ToJson(free.model), "pneumo.model/1");
+      (void)model::ModelFromJson(model::ToJson(free.model), "the fitted model");
     } catch (const std::exception& e) {
       unreadable = e.what();
     }
@@ -693,11 +700,13 @@ IdentifyResult IdentifyDeadVolumes(const std::vector<NamedLog>& logs, const mode
     fixed_options.dead_volumes = DeadVolumes::kFixed;
     r = IdentifyWith(logs, initial, flows, fixed_options, validation_logs);
     r.dead_volumes_note =
-        std::string(fixed_at) + ": the logs do not determine them (" + spread +
-        (s.in_weak_direction ? ", in a poorly identifiable direction" : "") +
-        (free.ok() ? "" : std::string(", the fit with them free: ") + ToString(free.status)) +
-        (unreadable.empty() ? "" : "; the fit with them free breaks " + unreadable) +
-        ")";
+        !unreadable.empty()
+            ? std::string(fixed_at) + ": the fit with them free (" + spread +
+                  ") breaks a rule of pneumo.model/1 where the data do not reach (" + unreadable + ")"
+            : std::string(fixed_at) + ": the logs do not determine them (" + spread +
+                  (s.in_weak_direction ? ", in a poorly identifiable direction" : "") +
+                  (free.ok() ? "" : std::string(", the fit with them free: ") + ToString(free.status)) +
+                  ")";
   }
   r.model.fit["dead_volumes"] = {{"mode", "auto"},
                                  {"estimated", r.dead_volumes_estimated},
@@ -726,7 +735,16 @@ IdentifyResult IdentifyFittingLagFirst(const std::vector<NamedLog>& logs,
                      std::isfinite(pass.valve_lag_s);
   if (found) final_options.valve_lag_s = std::clamp(pass.valve_lag_s, 0.0, detail::kLargestValveLagS);
   IdentifyResult r = IdentifyDeadVolumes(logs, initial, flows, final_options, validation_logs);
-  if (!found) return r;  // the first pass did not reach the lag: started where asked
+  if (!found) {  // the first pass did not reach the lag: started where asked, and said so
+    char start[48];
+    std::snprintf(start, sizeof start, "%.3g ms", 1e3 * (options.valve_lag_s > 0.0 ? options.valve_lag_s : 2e-3));
+    r.valve_lag_first_pass_note = "the first pass at flow degree " + std::to_string(first.flow_degree) +
+                                  " gave no lag (" + ToString(pass.status) + ": " + pass.message +
+                                  "): the degree was chosen and the final fit started at " + start;
+    if (r.model.fit.is_object() && r.model.fit.contains("valve_lag"))
+      r.model.fit["valve_lag"] = ResultToJson(r).at("fit").at("valve_lag");
+    return r;
+  }
   r.valve_lag_first_pass_s = pass.valve_lag_s;
   if (r.model.fit.is_object() && r.model.fit.contains("valve_lag"))
     r.model.fit["valve_lag"] = ResultToJson(r).at("fit").at("valve_lag");

@@ -51,7 +51,8 @@ class OutputErrorFit {
   // they changed.
   SolveReport Solve();
   const Parameters& parameters() const;
-  Statistics ComputeStatistics() const;
+  // With `with_covariance` false, only the condition number and the weak directions (no inverse).
+  Statistics ComputeStatistics(bool with_covariance = true) const;
   std::size_t segment_count() const;
 
   struct Impl;

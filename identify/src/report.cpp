@@ -53,6 +53,7 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
       lag["method"] = r.valve_lag_scores.empty() ? "fitted with the model" : "scan of fits";
       if (r.valve_lag_scores.empty()) lag["sd_s"] = r.valve_lag_sd_s;
       if (std::isfinite(r.valve_lag_first_pass_s)) lag["first_pass_s"] = r.valve_lag_first_pass_s;
+      if (!r.valve_lag_first_pass_note.empty()) lag["first_pass_note"] = r.valve_lag_first_pass_note;
     }
     if (!r.valve_lag_scores.empty()) {
       nlohmann::json scores = nlohmann::json::array();

@@ -10,8 +10,8 @@ namespace pneumo::identify {
 
 void KeepSolverMemory() {
 #if defined(__GLIBC__)
-  // Blocks up to glibc's largest threshold (32 MB) from the heap, not from mmap; and freed heap
-  // kept, not trimmed back to the system.
+  // Blocks up to glibc's largest threshold from the heap, not from mmap (32 MB on 64-bit; a
+  // 32-bit glibc refuses it and keeps its own); and the freed heap kept, not trimmed back.
   mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
   mallopt(M_TRIM_THRESHOLD, INT_MAX);
 #endif

@@ -16,7 +16,7 @@ constexpr double kWeakEigenvalue = 1e-10;
 
 }  // namespace
 
-Statistics OutputErrorFit::ComputeStatistics() const {
+Statistics OutputErrorFit::ComputeStatistics(bool with_covariance) const {
   Impl& im = *impl_;
   Statistics st;
   const std::vector<double*> shared = im.SharedBlocks();
@@ -81,7 +81,7 @@ Statistics OutputErrorFit::ComputeStatistics() const {
 
   st.std_dev.assign(ng, std::nan(""));
   st.correlation = Eigen::MatrixXd::Constant(ng, ng, std::nan(""));
-  if (!im.options.compute_covariance) {
+  if (!im.options.compute_covariance || !with_covariance) {
     st.message = "covariance not computed (option)";
     return st;
   }

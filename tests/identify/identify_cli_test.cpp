@@ -106,7 +106,10 @@ TEST(IdentifyCommand, AutoVolumesFallBackWhenTheFreeFitBreaksTheModelRules) {
   const pneumo::model::Model initial = pneumo::model::ReadModel(kData + "/nominal_model.json");
   EXPECT_FALSE(m.fit.at("dead_volumes").at("estimated").get<bool>());
   EXPECT_THAT(m.fit.at("dead_volumes").at("note").get<std::string>(),
-              HasSubstr("the fit with them free breaks pneumo.model/1"));
+              HasSubstr("the fit with them free (sd "));
+  EXPECT_THAT(m.fit.at("dead_volumes").at("note").get<std::string>(),
+              HasSubstr("breaks a rule of pneumo.model/1 where the data do not reach (the fitted "
+                        "model: /flow/N/psi_neg_kg_per_s_V: psi must be positive"));
   EXPECT_EQ(m.geometry.dead_volume_P_m3, initial.geometry.dead_volume_P_m3);
   EXPECT_EQ(m.geometry.dead_volume_N_m3, initial.geometry.dead_volume_N_m3);
 }

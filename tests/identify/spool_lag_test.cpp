@@ -157,5 +157,22 @@ TEST(ValveLagFit, EstimatesTheRigsLagWithTheModel) {
   }
 }
 
+// A first pass that does not converge gives no start: the final fit starts at the default 2 ms,
+// and the model says why (here both stop at two iterations: the record is what is tested).
+TEST(ValveLagFit, AFirstPassThatGivesNoLagIsRecorded) {
+  const rig::RigParams params = RigWithSpoolLag(0.002);
+  IdentifyOptions options = EstimatingTheLag(ValveLagEstimate::kJoint);
+  options.max_iterations = 2;
+  const std::vector<NamedLog> logs = {test::RigTrackingLog(params, 27.0, 1.0, 12.0, 5)};
+  const IdentifyResult r = Identify(logs, test::PerturbedInitial(params), test::RigFlowBench(params), options);
+  EXPECT_EQ(r.status, IdentifyStatus::kNotConverged) << r.message;
+  EXPECT_FALSE(std::isfinite(r.valve_lag_first_pass_s));
+  EXPECT_NE(r.valve_lag_first_pass_note.find("gave no lag (not_converged"), std::string::npos)
+      << r.valve_lag_first_pass_note;
+  EXPECT_NE(r.valve_lag_first_pass_note.find("started at 2 ms"), std::string::npos) << r.valve_lag_first_pass_note;
+  EXPECT_EQ(r.model.fit.at("valve_lag").at("first_pass_note").get<std::string>(), r.valve_lag_first_pass_note);
+  EXPECT_FALSE(r.model.fit.at("valve_lag").contains("first_pass_s"));
+}
+
 }  // namespace
 }  // namespace pneumo::identify::detail

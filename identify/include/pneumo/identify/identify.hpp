@@ -226,6 +226,9 @@ struct IdentifyResult {
   // Fitted with the model after a first pass (IdentifyOptions::valve_lag_first_pass_degree):
   // the first pass's lag [s], where the degree was chosen and the final fit started; NaN without.
   double valve_lag_first_pass_s{std::nan("")};
+  // Why the first pass gave no start (it failed or did not converge), where the final fit then
+  // started; empty when its lag was used or no pass ran.
+  std::string valve_lag_first_pass_note;
   // The data-derived dry_friction_rate_N_per_s (the box's, and fit.friction_rate): a Stribeck
   // curve F_c + dF exp(-(v/v_s)^2)
   // fitted to the sliding friction they show; the rate is its steepest slope dF sqrt(2/e) / v_s
