@@ -218,9 +218,9 @@ std::vector<WeakDirection> WeakDirectionsOf(const detail::Statistics& st,
 // Rank deficient only in flow coefficients of degree 2 and above: the degree the equation error
 // chose is more than the logs determine (one valve benched, PRBS logs: the unbenched chamber's
 // z2-z4 at degree 5), not a missing excitation (which leaves z0, z1 or the mechanics weak too).
-bool WeakOnlyInHighFlowCoefficients(const IdentifyResult& r) {
-  if (r.status != IdentifyStatus::kRankDeficient || r.weak_directions.empty()) return false;
-  for (const WeakDirection& w : r.weak_directions) {
+bool WeakOnlyInHighFlowCoefficients(const std::vector<WeakDirection>& weak) {
+  if (weak.empty()) return false;
+  for (const WeakDirection& w : weak) {
     if (w.components.empty()) return false;  // no component of 0.2 or more: nothing to name
     for (const auto& [name, component] : w.components) {
       const auto z = name.rfind("_z");
@@ -230,6 +230,12 @@ bool WeakOnlyInHighFlowCoefficients(const IdentifyResult& r) {
   }
   return true;
 }
+bool WeakOnlyInHighFlowCoefficients(const IdentifyResult& r) {
+  return r.status == IdentifyStatus::kRankDeficient && WeakOnlyInHighFlowCoefficients(r.weak_directions);
+}
+
+// A fitted lag starts at the one given, else at a servovalve's typical 2 ms.
+double FittedLagStart(const IdentifyOptions& o) { return o.valve_lag_s > 0.0 ? o.valve_lag_s : 2e-3; }
 
 // One identification with the dead volumes free or fixed (options.dead_volumes is not kAuto).
 IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Model& initial,
@@ -237,10 +243,9 @@ IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Mode
                             const std::vector<NamedLog>& validation_logs) {
   const bool free_volumes = asked.dead_volumes == DeadVolumes::kFree;
   const bool fit_lag = detail::FitsValveLag(asked);
-  // A fitted lag starts at the one given, else at a servovalve's typical 2 ms; the equation
-  // error runs on u through it.
+  // A fitted lag starts at FittedLagStart; the equation error runs on u through it.
   IdentifyOptions options = asked;
-  if (fit_lag && !(options.valve_lag_s > 0.0)) options.valve_lag_s = 2e-3;
+  if (fit_lag) options.valve_lag_s = FittedLagStart(asked);
   PNEUMO_THROW_UNLESS(!fit_lag || options.valve_lag_s <= detail::kLargestValveLagS,
                       "IdentifyOptions: a fitted valve lag starts within [0, 20] ms");
   PNEUMO_THROW_UNLESS(options.flow_degree >= 0 && options.flow_degree <= 5,
@@ -336,20 +341,18 @@ IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Mode
   // Probed from degree 4, where such a fit costs the most (issue 12's benchmark with the lag
   // fitted: degree 5, 5.4 s of 11) and where the held-out fits were deficient; the probe costs
   // ~0.15 s there, a tenth of a fit.
+  std::vector<std::string> log_names;
+  for (const auto& p : prepared) log_names.push_back(p.name);
+  const auto names = detail::ParameterNames(ee.degree, free_volumes, fit_lag, log_names);
   if (options.flow_degree == 0 && options.compute_covariance && ee.degree >= 4) {
-    std::vector<std::string> names;
-    for (const auto& p : prepared) names.push_back(p.name);
     // Weighted by the residual scales the fit is built with (each channel's noise floor; Solve
     // then raises them to the residuals' level). Raised first, the probe also fired on a fit
     // (one log, no bench, volumes free) whose solution is full rank: it stays on the weights
     // with which it agreed on every held-out fit.
-    IdentifyResult probe;
-    probe.status = IdentifyStatus::kRankDeficient;
-    probe.weak_directions =
-        WeakDirectionsOf(fit->ComputeStatistics(/*with_covariance=*/false),
-                         detail::ParameterNames(ee.degree, free_volumes, fit_lag, names));
-    if (WeakOnlyInHighFlowCoefficients(probe)) {
-      result.weak_directions = std::move(probe.weak_directions);
+    std::vector<WeakDirection> weak =
+        WeakDirectionsOf(fit->ComputeStatistics(/*with_covariance=*/false), names);
+    if (WeakOnlyInHighFlowCoefficients(weak)) {
+      result.weak_directions = std::move(weak);
       result.rank_deficient_at_start = true;
       return fail(IdentifyStatus::kRankDeficient,
                   "rank deficient at the start of the output-error fit, in flow coefficients of "
@@ -363,16 +366,13 @@ IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Mode
   result.final_cost = report.final_cost;
   result.solve_time_s = report.time_s;
   const detail::Parameters P = fit->parameters();
-  std::vector<double> priors;
-  std::vector<std::string> log_names;
-  for (const auto& p : prepared) priors.push_back(p.mass_prior_kg), log_names.push_back(p.name);
+  const std::vector<double> priors = priors_of(prepared);
   result.model = detail::ModelOf(initial, scaling, P, priors);
 
   // 3. Statistics.
   const detail::Statistics st = fit->ComputeStatistics();
   fit.reset();
   result.condition_number = st.condition_number;
-  const auto names = detail::ParameterNames(ee.degree, free_volumes, fit_lag, log_names);
   std::vector<double> values{P.k};
   std::vector<double> to_si{1.0};
   const int n = ee.degree + 1;
@@ -735,23 +735,21 @@ IdentifyResult IdentifyFittingLagFirst(const std::vector<NamedLog>& logs,
                      std::isfinite(pass.valve_lag_s);
   if (found) final_options.valve_lag_s = std::clamp(pass.valve_lag_s, 0.0, detail::kLargestValveLagS);
   IdentifyResult r = IdentifyDeadVolumes(logs, initial, flows, final_options, validation_logs);
-  if (!found) {  // the first pass did not reach the lag: started where asked, and said so
+  if (found) {
+    r.valve_lag_first_pass_s = pass.valve_lag_s;
+  } else {  // the first pass did not reach the lag: started where asked, and said so
     char start[48];
-    std::snprintf(start, sizeof start, "%.3g ms", 1e3 * (options.valve_lag_s > 0.0 ? options.valve_lag_s : 2e-3));
+    std::snprintf(start, sizeof start, "%.3g ms", 1e3 * FittedLagStart(options));
     r.valve_lag_first_pass_note = "the first pass at flow degree " + std::to_string(first.flow_degree) +
                                   " gave no lag (" + ToString(pass.status) + ": " + pass.message +
                                   "): the degree was chosen and the final fit started at " + start;
-    if (r.model.fit.is_object() && r.model.fit.contains("valve_lag"))
-      r.model.fit["valve_lag"] = ResultToJson(r).at("fit").at("valve_lag");
-    return r;
   }
-  r.valve_lag_first_pass_s = pass.valve_lag_s;
   if (r.model.fit.is_object() && r.model.fit.contains("valve_lag"))
     r.model.fit["valve_lag"] = ResultToJson(r).at("fit").at("valve_lag");
-  if (r.model.provenance.contains("options")) {  // what was asked: the start before the pass
+  if (found && r.model.provenance.contains("options")) {  // what was asked: the start before the pass
     auto& o = r.model.provenance["options"];
     o["valve_lag_s"] = options.valve_lag_s;  // as asked (the final fit started at the pass's)
-    o["valve_lag_start_s"] = options.valve_lag_s > 0.0 ? options.valve_lag_s : 2e-3;
+    o["valve_lag_start_s"] = FittedLagStart(options);
     o["valve_lag_first_pass_degree"] = first.flow_degree;
     o["valve_lag_first_pass_s"] = pass.valve_lag_s;
   }

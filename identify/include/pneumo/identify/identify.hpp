@@ -160,7 +160,7 @@ const char* ToString(IdentifyStatus status);
 // InitGoogleLogging()". For main(); `program` is argv[0].
 void InitSolverLogging(const char* program);
 
-// Each Ceres solve allocates its Jacobian afresh (tens of MB: 36 on issue 12's benchmark case),
+// Each Ceres solve allocates its Jacobian and its copies afresh (tens of MB on issue 12's case),
 // which glibc maps and unmaps every time, page faults and zeroing included: 13 % of that
 // identification's wall time. For main(): keeps freed memory in the process for the next solve
 // (a process-wide malloc setting, so a library does not make it on its own). No-op off glibc.
