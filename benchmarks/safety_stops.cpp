@@ -25,7 +25,7 @@ constexpr double kTs = 0.004;
 class SilentBench final : public Bench {
  public:
   SilentBench(InProcessBench* inner, long silent_after) : inner_(inner), silent_after_(silent_after) {}
-  BenchSample Start() override { return inner_->Start(); }
+  BenchSample Start(const std::atomic<bool>* interrupt) override { return inner_->Start(interrupt); }
   double sample_time_s() const override { return inner_->sample_time_s(); }
   WaitStatus Wait(std::int64_t deadline_ns, BenchSample* out) noexcept override {
     const WaitStatus s = inner_->Wait(deadline_ns, out);

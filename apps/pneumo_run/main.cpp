@@ -34,6 +34,16 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void OnSigint(int) { g_interrupted.store(true); }
 
+// Every signal that ends a session from a terminal or a supervisor (a closed ssh session sends
+// SIGHUP) brakes and stops the bench; none may kill the process with the valves open.
+void StopOnSignals() {
+  struct sigaction action {};
+  action.sa_handler = OnSigint;
+  sigemptyset(&action.sa_mask);
+  for (const int signal_number : {SIGINT, SIGTERM, SIGHUP, SIGQUIT})
+    ::sigaction(signal_number, &action, nullptr);
+}
+
 struct Args {
   std::string gains_path;
   std::string bench{"sim"};
@@ -113,17 +123,23 @@ int Run(const Args& args) {
   }
   const runtime::RealtimeGrant realtime = runtime::RequestRealtime(
       {.fifo_priority = args.rt ? args.rt_priority : 0, .lock_memory = args.rt, .cpu = args.cpu});
+  StopOnSignals();
   std::printf("pneumo-run: real time: %s\n", realtime.text.c_str());
-  std::signal(SIGINT, OnSigint);
-  std::signal(SIGTERM, OnSigint);
+  std::fflush(stdout);  // from here on a signal stops the bench (a test waits for this line)
 
   runtime::SessionOptions options;
   options.gate.allow_unverified = args.allow_unverified;
   options.controller.brake.enabled = !args.no_brake;
   options.controller.metadata.emplace_back("trajectory", trajectory_note);
   options.controller.metadata.emplace_back("realtime", realtime.text);
-  const runtime::RunReport r = runtime::RunSession(bench.get(), gains, args.gains_path,
-                                                   trajectory, options, &g_interrupted);
+  runtime::RunReport r;
+  try {
+    r = runtime::RunSession(bench.get(), gains, args.gains_path, trajectory, options,
+                            &g_interrupted);
+  } catch (const runtime::StartInterrupted& e) {
+    std::fprintf(stderr, "pneumo-run: %s\n", e.what());
+    return 130;
+  }
   if (!r.proof.empty()) std::printf("pneumo-run: %s\n", r.proof.c_str());
   for (const std::string& w : r.waived)
     std::printf("pneumo-run: unverified gains (--allow-unverified): %s\n", w.c_str());

@@ -41,7 +41,8 @@ BenchSample InProcessBench::Sample() noexcept {
   return s;
 }
 
-BenchSample InProcessBench::Start() {
+BenchSample InProcessBench::Start(const std::atomic<bool>* interrupt) {
+  if (interrupt != nullptr && interrupt->load()) throw StartInterrupted("sim: interrupted before the start");
   plant_->Reset(options_.initial_position_m);
   seq_ = 1;
   u_V_ = 0.0;

@@ -17,7 +17,7 @@ RunReport RunSession(Bench* bench, const model::Gains& gains, const std::string&
   Controller c(bench, gains, trajectory, controller);
   c.Prepare();
 
-  const BenchSample first = bench->Start();
+  const BenchSample first = bench->Start(interrupt);
   try {
     CheckSampleTime(gains, name, bench->sample_time_s());
     c.Begin(first);

@@ -124,11 +124,13 @@ WaitStatus UdpBench::Wait(std::int64_t deadline_ns, BenchSample* out) noexcept {
   for (;;) {
     bool bad_sensor = false;
     const std::uint64_t received_before = counters_.received;
-    if (Drain(out, &bad_sensor)) {
+    const bool got = Drain(out, &bad_sensor);
+    // A non-finite measurement is a sensor fault even when a valid one follows it in the queue.
+    if (bad_sensor) return WaitStatus::kBadSensor;
+    if (got) {
       counters_.received = received_before + 1;
       return WaitStatus::kSample;
     }
-    if (bad_sensor) return WaitStatus::kBadSensor;
     if (deadline_ns - MonotonicNs() <= 0) return WaitStatus::kTimeout;
     if (model::WaitReadableUntilNs(fd_, deadline_ns) == model::WaitResult::kError)
       return WaitStatus::kClosed;
@@ -153,7 +155,7 @@ bool UdpBench::Send(const model::BenchCommand& command) noexcept {
   }
 }
 
-BenchSample UdpBench::Start() {
+BenchSample UdpBench::Start(const std::atomic<bool>* interrupt) {
   const std::int64_t start = MonotonicNs();
   const std::int64_t give_up = start + std::llround(options_.connect_timeout_s * 1e9);
   std::int64_t next_hello = start;
@@ -166,6 +168,13 @@ BenchSample UdpBench::Start() {
     return std::runtime_error(description_ + ": " + why);
   };
   for (;;) {
+    // Checked at least every 50 ms (the hellos' period) or every measurement.
+    if (interrupt != nullptr && interrupt->load()) {
+      if (!got.empty()) SendStop(this, model::NextSeq(got.back().seq));
+      throw StartInterrupted(description_ + ": interrupted during the session start" +
+                             (got.empty() ? std::string(" (no measurement yet)")
+                                          : " (the bench was sent a stop)"));
+    }
     const std::int64_t now = MonotonicNs();
     if (now >= give_up) {
       throw fail(got.empty() ? "no measurement from the bench within " +
@@ -194,6 +203,8 @@ BenchSample UdpBench::Start() {
     periods.push_back((got[k].measurement.t_s - got[k - 1].measurement.t_s) / steps);
   }
   std::nth_element(periods.begin(), periods.begin() + periods.size() / 2, periods.end());
+  // The window's status bits count (formats.md): a fault there trips the loop's first sample.
+  for (const BenchSample& s : got) got.back().measurement.status |= s.measurement.status;
   sample_time_s_ = periods[periods.size() / 2];
   if (!(sample_time_s_ > 0.0) || !std::isfinite(sample_time_s_))
     throw fail("the bench's clock t_s does not increase");

@@ -146,7 +146,7 @@ TEST(Brake, BrakingDoesNotAllocate) {
   options.limits = DefaultSafetyLimits(test::PaperModel());
   Controller controller(&bench, test::HandTunedGains(), model::PaperTrajectory(), options);
   controller.Prepare();
-  controller.Begin(bench.Start());
+  controller.Begin(bench.Start(nullptr));
   test::ArmAllocationCounter();
   const StopKind stop = controller.RunLoop(&rig.interrupt);
   const long allocations = test::DisarmAllocationCounter();

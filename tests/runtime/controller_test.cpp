@@ -71,7 +71,7 @@ TEST(Controller, TheLoopDoesNotAllocate) {
   options.limits = DefaultSafetyLimits(test::PaperModel());
   Controller controller(&bench, test::HandTunedGains(), model::PaperTrajectory(), options);
   controller.Prepare();
-  controller.Begin(bench.Start());
+  controller.Begin(bench.Start(nullptr));
   test::ArmAllocationCounter();
   const StopKind stop = controller.RunLoop(nullptr);
   const long allocations = test::DisarmAllocationCounter();

@@ -190,7 +190,7 @@ TEST(SessionStart, RefusedGainsNeverStartTheBench) {
 TEST(LinkSafety, TheInProcessBenchHonoursAStopWhateverItsSeq) {
   rig::VirtualRig rig(rig::DefaultRigParams(), {.seed = 1});
   InProcessBench bench(&rig, {.sample_time_s = 0.004});
-  const BenchSample first = bench.Start();
+  const BenchSample first = bench.Start(nullptr);
   BenchSample s;
   ASSERT_EQ(bench.Wait(0, &s), WaitStatus::kSample);
   ASSERT_TRUE(bench.Send({.seq = first.seq, .u_V = 0.0, .flags = model::kCommandStop}));

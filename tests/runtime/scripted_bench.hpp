@@ -38,11 +38,11 @@ class ScriptedBench final : public runtime::Bench {
   int starts = 0;
   long threads_at_start = -1;  // of this process, when Start() was called
 
-  runtime::BenchSample Start() override {
+  runtime::BenchSample Start(const std::atomic<bool>* start_interrupt) override {
     ++starts;
     threads_at_start = ThreadCount();
     sent.reserve(1 << 16);
-    return Outward(inner_.Start());
+    return Outward(inner_.Start(start_interrupt));
   }
   double sample_time_s() const override { return inner_.sample_time_s(); }
   [[nodiscard]] runtime::WaitStatus Wait(std::int64_t deadline_ns,

@@ -9,7 +9,9 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <future>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -57,10 +59,10 @@ class FakeBench {
     if (model::DecodeCommand(d, &c) != model::DecodeStatus::kOk) return std::nullopt;
     return c;
   }
-  void Send(std::uint32_t seq, double t_s, std::uint32_t status = 0) {
+  void Send(std::uint32_t seq, double t_s, std::uint32_t status = 0, double p_P_Pa = 4e5) {
     model::MeasurementDatagram d;
     model::EncodeMeasurement({.seq = seq,
-                              .measurement = {.t_s = t_s, .p_P_Pa = 4e5, .p_N_Pa = 4e5,
+                              .measurement = {.t_s = t_s, .p_P_Pa = p_P_Pa, .p_N_Pa = 4e5,
                                               .y_m = -0.125, .v_m_s = 0.0, .status = status}},
                              &d);
     (void)sendto(fd_, d.data(), d.size(), 0, reinterpret_cast<const sockaddr*>(&peer_),
@@ -103,10 +105,26 @@ TEST(UdpBench, KeepsTheStatusBitsOfAnOvertakenMeasurement) {
   EXPECT_EQ(bench.TakeLateStatus(), model::kStatusEndStop);
 }
 
+// The controller may stop on a non-finite measurement (formats.md): one queued before a valid
+// one is not hidden by it.
+TEST(UdpBench, ANonFiniteMeasurementIsABadSensorEvenWhenAValidOneFollows) {
+  FakeBench fake;
+  UdpBench bench({.host = "127.0.0.1", .port = fake.port()});
+  ASSERT_TRUE(bench.Send({.seq = 0}));
+  ASSERT_TRUE(fake.Receive());
+  fake.Send(100, 0.396, 0, std::numeric_limits<double>::quiet_NaN());
+  fake.Send(101, 0.400);
+  BenchSample s;
+  EXPECT_EQ(bench.Wait(Soon(bench), &s), WaitStatus::kBadSensor);
+  EXPECT_EQ(bench.counters().non_finite, 1u);
+}
+
 // Plays the bench's side of Start(): hellos until the first measurement, then one measurement
 // per answer, with t_s from `t_of(k)` for the k-th. Returns the commands received.
 std::vector<model::BenchCommand> PlayStart(FakeBench* fake, int window,
-                                           double (*t_of)(int k)) {
+                                           double (*t_of)(int k),
+                                           std::uint32_t (*status_of)(int k) = nullptr,
+                                           std::atomic<bool>* interrupt_after_3 = nullptr) {
   std::vector<model::BenchCommand> commands;
   for (int hellos = 0; hellos < 2; ++hellos) {  // the second comes 50 ms after the first
     const auto c = fake->Receive();
@@ -114,13 +132,20 @@ std::vector<model::BenchCommand> PlayStart(FakeBench* fake, int window,
     commands.push_back(*c);
   }
   for (int k = 1; k <= window; ++k) {
-    fake->Send(static_cast<std::uint32_t>(k), t_of(k));
+    fake->Send(static_cast<std::uint32_t>(k), t_of(k), status_of ? status_of(k) : 0u);
     if (k == window) break;  // Start returns the last one unanswered
     for (;;) {  // a third hello may still be queued
       const auto c = fake->Receive();
       if (!c) return commands;
       commands.push_back(*c);
       if (c->seq != 0) break;
+    }
+    if (k == 3 && interrupt_after_3 != nullptr) {  // Ctrl-C once the bench has begun
+      interrupt_after_3->store(true);
+      fake->Send(4, t_of(4));
+      for (int i = 0; i < 4; ++i)  // the answer to 4, then the stops
+        if (const auto c = fake->Receive()) commands.push_back(*c);
+      return commands;
     }
   }
   return commands;
@@ -136,7 +161,7 @@ double FiveMs(int k) { return 0.005 * (k - 1); }
 TEST(UdpBench, SaysHelloUntilTheFirstMeasurementThenHoldsTheValvesAtNull) {
   FakeBench fake;
   UdpBench bench({.host = "127.0.0.1", .port = fake.port(), .clock_window_samples = 16});
-  auto started = std::async(std::launch::async, [&] { return bench.Start(); });
+  auto started = std::async(std::launch::async, [&] { return bench.Start(nullptr); });
   const auto commands = PlayStart(&fake, 16, Jittery);
   const BenchSample last = started.get();
   ASSERT_GE(commands.size(), 2u + 15u);
@@ -154,10 +179,47 @@ TEST(UdpBench, SaysHelloUntilTheFirstMeasurementThenHoldsTheValvesAtNull) {
   EXPECT_EQ(last.seq, 16u) << "the last of the window is left for the loop";
 }
 
+// formats.md: a measurement's status bits count, also in the start window.
+TEST(UdpBench, AFaultInTheStartWindowReachesTheLoopsFirstSample) {
+  FakeBench fake;
+  UdpBench bench({.host = "127.0.0.1", .port = fake.port(), .clock_window_samples = 16});
+  auto started = std::async(std::launch::async, [&] { return bench.Start(nullptr); });
+  (void)PlayStart(&fake, 16, Jittery,
+                  [](int k) { return k == 3 ? model::kStatusSensorFault : 0u; });
+  const BenchSample last = started.get();
+  EXPECT_EQ(last.seq, 16u);
+  EXPECT_EQ(last.measurement.status, model::kStatusSensorFault);
+}
+
+TEST(UdpBench, ACtrlCDuringTheStartStopsTheBenchThatHasBegun) {
+  FakeBench fake;
+  UdpBench bench({.host = "127.0.0.1", .port = fake.port(), .clock_window_samples = 16});
+  std::atomic<bool> interrupt{false};
+  auto started = std::async(std::launch::async, [&] { return bench.Start(&interrupt); });
+  const auto commands = PlayStart(&fake, 16, Jittery, nullptr, &interrupt);
+  EXPECT_THROW((void)started.get(), StartInterrupted);
+  ASSERT_GE(commands.size(), 2u);
+  const model::BenchCommand& stop = commands.back();
+  EXPECT_EQ(stop.flags, model::kCommandStop);
+  EXPECT_EQ(stop.seq, 5u) << "newer than every command sent";
+  for (const auto& c : commands) {
+    if (c.flags == 0) {
+      EXPECT_EQ(c.u_V, 0.0) << "no control command before the loop";
+    }
+  }
+}
+
+TEST(UdpBench, ACtrlCBeforeAnyMeasurementEndsTheStart) {
+  FakeBench fake;
+  UdpBench bench({.host = "127.0.0.1", .port = fake.port()});
+  std::atomic<bool> interrupt{true};
+  EXPECT_THROW((void)bench.Start(&interrupt), StartInterrupted);
+}
+
 TEST(UdpBench, JudgesAJitteryClockByTheMedianPeriod) {
   FakeBench fake;
   UdpBench bench({.host = "127.0.0.1", .port = fake.port(), .clock_window_samples = 16});
-  auto started = std::async(std::launch::async, [&] { return bench.Start(); });
+  auto started = std::async(std::launch::async, [&] { return bench.Start(nullptr); });
   (void)PlayStart(&fake, 16, Jittery);
   (void)started.get();
   EXPECT_NEAR(bench.sample_time_s(), 0.004, 0.004 * 0.02);

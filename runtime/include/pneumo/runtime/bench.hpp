@@ -6,12 +6,19 @@
 // the loop: no allocation, no exception, no blocking lock, and no wait past the given deadline.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <stdexcept>
 
 #include "pneumo/model/bench_protocol.hpp"
 #include "pneumo/model/measurement.hpp"
 
 namespace pneumo::runtime {
+
+// Start() gave up because the run was interrupted (Ctrl-C) before the loop began.
+struct StartInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct BenchSample {
   std::uint32_t seq{};
@@ -44,8 +51,9 @@ class Bench {
 
   // Connects (or resets) the bench and returns its first sample, not yet answered: the loop
   // answers it first. Afterwards sample_time_s() is the bench's period. Throws
-  // std::runtime_error naming the bench when it does not answer.
-  virtual BenchSample Start() = 0;
+  // std::runtime_error naming the bench when it does not answer, and StartInterrupted when
+  // *interrupt (may be null) is set meanwhile; either way a bench that has begun is stopped.
+  virtual BenchSample Start(const std::atomic<bool>* interrupt) = 0;
   virtual double sample_time_s() const = 0;
 
   // Waits until the next sample or the deadline (on now_ns()'s clock), whichever comes first.

@@ -32,7 +32,7 @@ class InProcessBench final : public Bench {
   InProcessBench(const InProcessBench&) = delete;
   InProcessBench& operator=(const InProcessBench&) = delete;
 
-  BenchSample Start() override;
+  BenchSample Start(const std::atomic<bool>* interrupt) override;
   double sample_time_s() const override { return options_.sample_time_s; }
   [[nodiscard]] WaitStatus Wait(std::int64_t deadline_ns, BenchSample* out) noexcept override;
   [[nodiscard]] bool Send(const model::BenchCommand& command) noexcept override;

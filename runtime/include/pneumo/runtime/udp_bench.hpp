@@ -4,10 +4,11 @@
 // Start() sends a hello (seq 0, u 0, flags 0) every 50 ms until the first measurement (the bench
 // learns the controller's address from it), answers the first clock_window_samples - 1
 // measurements with u = 0, and takes the bench's sample time as the median period of that window
-// (formats.md: t_s may jitter). It returns the last one, not yet answered.
+// (formats.md: t_s may jitter). It returns the last one, not yet answered, with the status bits
+// of the whole window. An interrupt (checked at least every 50 ms) stops a bench that has begun.
 // Wait() reads every queued datagram, drops and counts the bad ones (wrong size, magic,
-// non-finite value, old seq) and returns the newest valid one; the status bits of the old ones
-// are kept for TakeLateStatus().
+// non-finite value, old seq) and returns the newest valid one, or kBadSensor when any was
+// non-finite; the status bits of the old ones are kept for TakeLateStatus().
 #pragma once
 
 #include <cstdint>
@@ -35,7 +36,7 @@ class UdpBench final : public Bench {
   UdpBench(const UdpBench&) = delete;
   UdpBench& operator=(const UdpBench&) = delete;
 
-  BenchSample Start() override;
+  BenchSample Start(const std::atomic<bool>* interrupt) override;
   double sample_time_s() const override { return sample_time_s_; }
   [[nodiscard]] WaitStatus Wait(std::int64_t deadline_ns, BenchSample* out) noexcept override;
   [[nodiscard]] bool Send(const model::BenchCommand& command) noexcept override;
