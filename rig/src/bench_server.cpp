@@ -92,6 +92,9 @@ BenchServerResult BenchServer::Run(const std::atomic<bool>* interrupt) {
                                          buffer, std::min<std::size_t>(n, sizeof buffer)),
                                      &hello) == model::DecodeStatus::kOk &&
                 static_cast<std::size_t>(n) == model::kCommandDatagramBytes;
+    // A stop is honoured at once (formats.md), also before a session: the bench never starts.
+    if (connected && (hello.flags & model::kCommandStop))
+      return result.end = "stopped by the controller before the session started", result;
   }
   if (connect(fd_, reinterpret_cast<const sockaddr*>(&peer), sizeof peer) != 0)
     throw SystemError("bench server: connect to the controller");
@@ -109,8 +112,11 @@ BenchServerResult BenchServer::Run(const std::atomic<bool>* interrupt) {
   };
 
   double u_V = 0.0;
-  bool has_command = false, fresh = false, stop = false;
-  std::uint32_t last_command_seq = 0;  // the hello's
+  bool fresh = false, stop = false;
+  // No command yet: the first with a seq (not a hello's 0) is new whatever its value, so that a
+  // session starting near 2^32 applies its commands.
+  bool has_command_seq = false;
+  std::uint32_t last_command_seq = 0;
   std::uint32_t stop_seq = 0;
   // Reads every queued command. A stop is honoured whatever its seq (formats.md: the controller
   // may stop after a timeout, with no newer measurement to answer); others only when newer.
@@ -142,10 +148,11 @@ BenchServerResult BenchServer::Run(const std::atomic<bool>* interrupt) {
         stop_seq = c.seq;
         return;
       }
-      if (!model::SeqNewer(c.seq, last_command_seq)) {
-        ++result.dropped_old_seq;
+      if (c.seq == 0 || (has_command_seq && !model::SeqNewer(c.seq, last_command_seq))) {
+        ++result.dropped_old_seq;  // a hello, or an answer to an older measurement
         continue;
       }
+      has_command_seq = true;
       last_command_seq = c.seq;
       u_V = c.u_V;
       fresh = true;
@@ -192,7 +199,6 @@ BenchServerResult BenchServer::Run(const std::atomic<bool>* interrupt) {
     }
 
     if (fresh) {
-      has_command = true;
       ticks_without_command = 0;
     } else if (k > 1) {  // the watchdog starts with the first measurement sent
       ++ticks_without_command;
@@ -204,7 +210,8 @@ BenchServerResult BenchServer::Run(const std::atomic<bool>* interrupt) {
     if (k > 1) rig.Advance(u_V, Ts);
     // The command just integrated over [t_{k-1}, t_k] (0: none, or the watchdog's u = 0).
     const std::uint32_t applied_seq = (watchdog || k == 1) ? 0u : last_command_seq;
-    if (has_command && ticks_without_command >= idle_limit) {
+    // Counted from the first measurement: a controller that said hello and died ends it too.
+    if (ticks_without_command >= idle_limit) {
       result.end = "no command for " + std::to_string(options_.idle_timeout_s) +
                    " s: the controller is gone";
       break;

@@ -105,6 +105,34 @@ TEST(BenchServer, HonoursAStopWithSeqZeroBeforeAnyAnswer) {
   EXPECT_THAT(session.get().end, HasSubstr("stopped by the controller"));
 }
 
+// formats.md: a stop is honoured at once, whatever its seq: as the first datagram too.
+TEST(BenchServer, AStopBeforeTheSessionStartsNone) {
+  BenchServerOptions o = Options();
+  o.duration_s = 2.0;  // were the stop taken as a hello, the session would end here, not hang
+  BenchServer server(DefaultRigParams(), o);
+  auto session = std::async(std::launch::async, [&] { return server.Run(nullptr); });
+  Peer peer(server.port());
+  peer.Send({.seq = 0, .u_V = 0.0, .flags = model::kCommandStop});
+  const BenchServerResult r = session.get();
+  EXPECT_THAT(r.end, HasSubstr("stopped by the controller before the session started"));
+  EXPECT_EQ(r.samples_sent, 0u);
+}
+
+// A controller that said hello and died: the server's idle timeout, from the first measurement.
+TEST(BenchServer, AControllerGoneAfterItsHelloEndsTheSession) {
+  BenchServerOptions o = Options();
+  o.idle_timeout_s = 0.2;
+  o.duration_s = 2.0;  // else a server that waits for a first command would never end
+  BenchServer server(DefaultRigParams(), o);
+  auto session = std::async(std::launch::async, [&] { return server.Run(nullptr); });
+  Peer peer(server.port());
+  peer.Send({.seq = 0});
+  const BenchServerResult r = session.get();
+  EXPECT_THAT(r.end, HasSubstr("the controller is gone"));
+  EXPECT_EQ(r.commands_applied, 0u);
+  EXPECT_EQ(r.samples_sent, 50u) << "0.2 s at 4 ms: the first sample and 50 ticks without";
+}
+
 TEST(BenchServer, ReportsTheAppliedCommandAndWrapsSeqPastZero) {
   BenchServerOptions o = Options();
   o.first_seq = 0xfffffffeu;
@@ -120,12 +148,16 @@ TEST(BenchServer, ReportsTheAppliedCommandAndWrapsSeqPastZero) {
     peer.Send({.seq = m->seq, .u_V = 0.0});
   }
   peer.Send({.seq = got.back().seq, .u_V = 0.0, .flags = model::kCommandStop});
-  (void)session.get();
   EXPECT_EQ(got[0].seq, 0xfffffffeu);
   EXPECT_EQ(got[1].seq, 0xffffffffu);
   EXPECT_EQ(got[2].seq, 1u) << "seq 0 is skipped";
   EXPECT_EQ(got[3].seq, 2u);
   EXPECT_EQ(got[0].applied_seq, 0u) << "nothing applied before the first sample";
+  // Every answer reached the server before the stop (one loopback socket, in order), and each
+  // was newer than the last: none dropped, also 0xfffffffe, the first, against no command yet.
+  const BenchServerResult r = session.get();
+  EXPECT_EQ(r.commands_applied, 4u);
+  EXPECT_EQ(r.dropped_old_seq, 0u) << "the hello opened the session; no answer was old";
   // Each answer reached the server long before the next tick (loopback), unless the host
   // stalled: then the bench held the previous command, never a newer one.
   for (std::size_t k = 1; k < got.size(); ++k) {

@@ -12,7 +12,9 @@
 // applied one is dropped, as are datagrams of the wrong size or magic or with a non-finite u
 // (all counted). Watchdog: after `watchdog_samples` ticks without a valid command u = 0 and
 // status bit 2 is set until commands come again. Commands are read as they arrive: a command
-// with the stop flag, whatever its seq, puts u = 0 and ends the session at once.
+// with the stop flag, whatever its seq, puts u = 0 and ends the session at once (a stop as the
+// first datagram: no session). With no command for idle_timeout_s, counted from the first
+// measurement, the session ends: the controller is gone (also one that only said hello).
 //
 // Fault injection (for tests): drop a fraction of datagrams both ways, delay a fraction of the
 // measurements, send NaN pressures, freeze the sensors, or stop sending, from a given seq on.
