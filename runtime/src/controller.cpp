@@ -195,7 +195,9 @@ void Controller::Begin(const BenchSample& first) {
   const double Ts = gains_.controller.sample_time_s;
   run_trajectory_ = WithApproach(trajectory_, first.measurement.y_m, options_);
   last_index_ = static_cast<std::size_t>(std::floor(run_trajectory_.duration_s() / Ts + 1e-9));
-  period_ns_ = std::llround(Ts * 1e9);
+  // The bench's own period (CheckSampleTime has held it within a few percent of Ts).
+  const double bench_Ts = bench_->sample_time_s();
+  period_ns_ = std::llround((bench_Ts > 0.0 && std::isfinite(bench_Ts) ? bench_Ts : Ts) * 1e9);
   tolerance_ns_ = std::llround(options_.limits.late_tolerance_fraction * Ts * 1e9);
   law_.Reset();
   supervisor_.Reset();
@@ -205,6 +207,7 @@ void Controller::Begin(const BenchSample& first) {
   last_sent_seq_ = 0;
   stop_sent_ = false;
   offset_ns_ = first.arrival_ns;
+  arrival_count_ = 0;
   last_arrival_ns_ = first.arrival_ns;
   timeouts_since_sample_ = 0;
   stats_ = {};
@@ -258,10 +261,18 @@ bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
   const std::uint32_t index = model::SeqSteps(seq0_, sample.seq);
   const double t_s = static_cast<double>(index) * gains_.controller.sample_time_s;
 
-  // Expected arrival: the earliest arrival seen, relative to the sample clock.
+  // Late against the arrivals before it (formats.md: judged over a window, never from two).
   const std::int64_t relative_ns = sample.arrival_ns - static_cast<std::int64_t>(index) * period_ns_;
-  offset_ns_ = std::min(offset_ns_, relative_ns);
-  const bool late = relative_ns - offset_ns_ > tolerance_ns_;
+  const bool late = arrival_count_ > 0 && relative_ns - offset_ns_ > tolerance_ns_;
+  arrival_offsets_[arrival_count_ % kArrivalWindow] = relative_ns;
+  ++arrival_count_;
+  {
+    const std::size_t n = std::min(arrival_count_, kArrivalWindow);
+    std::copy_n(arrival_offsets_.begin(), n, offsets_scratch_.begin());
+    std::nth_element(offsets_scratch_.begin(), offsets_scratch_.begin() + n / 2,
+                     offsets_scratch_.begin() + n);
+    offset_ns_ = offsets_scratch_[n / 2];
+  }
   if (late) ++stats_.late;
   if (gap == 1 && stats_.samples > 0 && jitter_ns_.size() < jitter_ns_.capacity()) {
     jitter_ns_.push_back(std::abs(sample.arrival_ns - last_arrival_ns_ - period_ns_));

@@ -37,6 +37,41 @@ void ExpectFreshRepeatedStop(const test::ScriptedBench& bench) {
       << bench.newest_before_stop() << ")";
 }
 
+// formats.md's clock: the period is the bench's (within a few percent of the gains'), and a
+// sample is late against the arrivals before it, never against one early sample.
+TEST(LinkSafety, ABenchOnePercentSlowerThanTheGainsRunsToTheEndWithNoLateSample) {
+  test::ScriptedBench bench(-0.125, 0.00404);
+  const RunReport r = RunScripted(&bench);
+  EXPECT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.late, 0u);
+}
+
+TEST(LinkSafety, AControllerClockDriftingFromTheBenchsMakesNoSampleLate) {
+  test::ScriptedBench bench;
+  bench.clock_scale = 1.001;  // 1000 ppm: 4 us a sample, 2 ms (the tolerance) in 500 samples
+  const RunReport r = RunScripted(&bench);
+  EXPECT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.late, 0u);
+}
+
+TEST(LinkSafety, OneEarlySampleDoesNotMakeTheOthersLate) {
+  test::ScriptedBench bench;
+  bench.early_at = 100;
+  bench.early_ns = 2'500'000;  // more than the 2 ms tolerance
+  const RunReport r = RunScripted(&bench);
+  EXPECT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.late, 0u);
+}
+
+// A late sample is still caught: one arriving 3 ms (0.75 Ts) after its time, alone.
+TEST(LinkSafety, SamplesLateAgainstTheArrivalsBeforeThemAreCounted) {
+  test::ScriptedBench bench;
+  bench.early_at = 400;
+  bench.early_ns = -3'000'000;
+  const RunReport r = RunScripted(&bench);
+  EXPECT_EQ(r.stats.late, 1u) << "the one late sample, and none after it";
+}
+
 TEST(LinkSafety, AStopAfterTimeoutsCarriesAFreshSeq) {
   test::ScriptedBench bench;
   bench.silent_from = 300;

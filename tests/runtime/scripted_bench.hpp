@@ -28,10 +28,13 @@ class ScriptedBench final : public runtime::Bench {
   bool reports_applied = true;  // false: applied_seq left 0, as an older bench does
   std::uint32_t extra_lag = 0;  // applied_seq reported this many samples behind the truth
   std::atomic<bool>* interrupt = nullptr;
+  long early_at = -1;           // the sample of that Wait() arrives early_ns before its time
+  std::int64_t early_ns = 0;
+  double clock_scale = 1.0;     // the controller's clock runs this much faster than the bench's
 
-  explicit ScriptedBench(double initial_position_m = -0.125)
+  explicit ScriptedBench(double initial_position_m = -0.125, double sample_time_s = 0.004)
       : rig_(rig::DefaultRigParams(), {.seed = 5}),
-        inner_(&rig_, {.sample_time_s = 0.004, .initial_position_m = initial_position_m}) {}
+        inner_(&rig_, {.sample_time_s = sample_time_s, .initial_position_m = initial_position_m}) {}
 
   std::vector<model::BenchCommand> sent;  // reserved: Send() must not allocate in the loop
 
@@ -54,6 +57,7 @@ class ScriptedBench final : public runtime::Bench {
     if (waits_ == bad_sensor_at) return runtime::WaitStatus::kBadSensor;
     const runtime::WaitStatus w = inner_.Wait(deadline_ns, out);
     if (w == runtime::WaitStatus::kSample) *out = Outward(*out);
+    if (w == runtime::WaitStatus::kSample && waits_ == early_at) out->arrival_ns -= early_ns;
     return w;
   }
   [[nodiscard]] bool Send(const model::BenchCommand& command) noexcept override {
@@ -67,7 +71,7 @@ class ScriptedBench final : public runtime::Bench {
     pending_status_ = 0;
     return s;
   }
-  std::int64_t now_ns() const noexcept override { return inner_.now_ns(); }
+  std::int64_t now_ns() const noexcept override { return Scaled(inner_.now_ns()); }
   runtime::BenchCounters counters() const noexcept override { return inner_.counters(); }
   const char* description() const noexcept override { return "scripted"; }
 
@@ -103,7 +107,11 @@ class ScriptedBench final : public runtime::Bench {
     const std::uint32_t s = seq + offset;
     return s < seq ? s + 1 : s;  // wrapped past 0
   }
+  std::int64_t Scaled(std::int64_t ns) const {
+    return clock_scale == 1.0 ? ns : static_cast<std::int64_t>(static_cast<double>(ns) * clock_scale);
+  }
   runtime::BenchSample Outward(runtime::BenchSample s) const {
+    s.arrival_ns = Scaled(s.arrival_ns);
     s.seq = Add(s.seq, Offset());
     if (s.applied_seq > extra_lag) s.applied_seq -= extra_lag;
     if (s.applied_seq != 0) s.applied_seq = Add(s.applied_seq, Offset());

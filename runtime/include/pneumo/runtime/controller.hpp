@@ -21,6 +21,7 @@
 // front of it: a bench's carriage starts where it was left.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -168,7 +169,13 @@ class Controller {
   BenchSample first_;
   std::int64_t period_ns_{};
   std::int64_t tolerance_ns_{};
-  std::int64_t offset_ns_{};        // min over samples of arrival - (seq - seq_0) Ts
+  // Expected arrivals: offset_ns_ + (seq - seq_0) period_ns_, period_ns_ the bench's (its start
+  // window's median) and offset_ns_ the median of the last kArrivalWindow arrivals' offsets, so
+  // that a clock a little off the gains' Ts, or one early sample, does not make all late.
+  static constexpr std::size_t kArrivalWindow = 63;
+  std::int64_t offset_ns_{};
+  std::array<std::int64_t, kArrivalWindow> arrival_offsets_{}, offsets_scratch_{};
+  std::size_t arrival_count_{};
   std::uint32_t seq0_{}, last_seq_{};
   std::uint32_t last_sent_seq_{};   // of the last command sent (0: none yet)
   bool stop_sent_{};
