@@ -165,6 +165,9 @@ int Run(const Args& args) {
               static_cast<unsigned long long>(s.bench.old_seq),
               static_cast<unsigned long long>(s.bench.send_failed));
   std::printf("        command lag (seq - 1 - applied_seq): %s\n", s.CommandLagText().c_str());
+  if (s.stop_resends > 0)
+    std::printf("        the bench sent %zu measurements after the stop: each was answered by "
+                "another stop\n", s.stop_resends);
   std::printf("  tracking (measured y): max |e| %.3f mm (during moves %.3f mm), RMS %.3f mm, "
               "steady state %.1f um\n",
               m.max_error_m * 1e3, m.max_error_moves_m * 1e3, m.rms_error_m * 1e3,

@@ -466,7 +466,22 @@ StopKind Controller::RunLoop(const std::atomic<bool>* interrupt) noexcept {
     }
   }
   if (!stop_sent_) stats_.bench = bench_->counters();
+  ConfirmStop();
   return stop_;
+}
+
+void Controller::ConfirmStop() noexcept {
+  if (!stop_sent_) return;
+  std::uint32_t newest = last_sent_seq_;
+  for (int i = 0; i < kStopConfirmPeriods; ++i) {
+    BenchSample sample;
+    const WaitStatus status = bench_->Wait(bench_->now_ns() + period_ns_, &sample);
+    if (status == WaitStatus::kClosed) return;  // the bench has stopped
+    if (status != WaitStatus::kSample || !model::SeqNewer(sample.seq, newest)) continue;
+    newest = sample.seq;
+    ++stats_.stop_resends;
+    SendStop(bench_, sample.seq);
+  }
 }
 
 RunReport Controller::Finish() {
@@ -505,6 +520,9 @@ RunReport Controller::Finish() {
   log.metadata.emplace_back("samples_late", std::to_string(stats_.late));
   log.metadata.emplace_back("datagrams_dropped", std::to_string(stats_.bench.dropped()));
   log.metadata.emplace_back("command_lag", report.stats.CommandLagText());
+  if (stats_.stop_resends > 0)
+    log.metadata.emplace_back("stop_resent", std::to_string(stats_.stop_resends) +
+                                                 " times: the bench sent measurements after the stop");
   report.metrics = ComputeTrackingMetrics(run_trajectory_, log.t_s, log.y_m, log.y_ref_m);
   return report;
 }

@@ -126,6 +126,9 @@ TEST(EndToEnd, TwentyPercentLossEndsInASafeStopWithTheLogIntact) {
   const Session s = RunAgainstServer("--initial-position -0.125 --drop-fraction 0.2 --seed 5");
   EXPECT_EQ(s.run.exit_code, 3) << s.run.out;
   EXPECT_THAT(s.run.out, HasSubstr("safety stop at t = "));
+  // Each copy of the stop is lost with p = 0.2, and every measurement after it is answered by
+  // three more for 25 periods: the bench misses them all with p ~ 1e-17.
+  EXPECT_THAT(s.server, HasSubstr("stopped by the controller")) << s.server;
   ASSERT_GT(s.log.size(), 0u);
   EXPECT_THAT(Metadata(s.log, "stop"), HasSubstr("safety stop"));
 }

@@ -72,6 +72,27 @@ TEST(LinkSafety, SamplesLateAgainstTheArrivalsBeforeThemAreCounted) {
   EXPECT_EQ(r.stats.late, 1u) << "the one late sample, and none after it";
 }
 
+// A burst that takes every copy of the stop: the bench runs on (its watchdog nulls the valves
+// after 3 samples), and each measurement it sends after the stop is answered by another stop.
+TEST(LinkSafety, AStopLostInABurstIsSentAgainWhileTheBenchRunsOn) {
+  test::ScriptedBench bench;
+  bench.drop_stops = kStopRepeats + 2;  // the first stop's copies, and two of the second's
+  const RunReport r = RunScripted(&bench);
+  EXPECT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.stop_resends, 1u) << "one measurement came after the lost stop";
+  EXPECT_EQ(bench.stops().size(), 2u * kStopRepeats);
+  BenchSample s;
+  EXPECT_EQ(bench.Wait(0, &s), WaitStatus::kClosed) << "the bench got the second stop";
+}
+
+TEST(LinkSafety, AStopThatArrivesIsNotSentAgain) {
+  test::ScriptedBench bench;
+  const RunReport r = RunScripted(&bench);
+  EXPECT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.stop_resends, 0u);
+  EXPECT_EQ(bench.stops().size(), static_cast<std::size_t>(kStopRepeats));
+}
+
 TEST(LinkSafety, AStopAfterTimeoutsCarriesAFreshSeq) {
   test::ScriptedBench bench;
   bench.silent_from = 300;

@@ -31,6 +31,7 @@ class ScriptedBench final : public runtime::Bench {
   long early_at = -1;           // the sample of that Wait() arrives early_ns before its time
   std::int64_t early_ns = 0;
   double clock_scale = 1.0;     // the controller's clock runs this much faster than the bench's
+  int drop_stops = 0;           // this many stop commands are lost (a burst), the rest arrive
 
   explicit ScriptedBench(double initial_position_m = -0.125, double sample_time_s = 0.004)
       : rig_(rig::DefaultRigParams(), {.seed = 5}),
@@ -62,6 +63,10 @@ class ScriptedBench final : public runtime::Bench {
   }
   [[nodiscard]] bool Send(const model::BenchCommand& command) noexcept override {
     if (sent.size() < sent.capacity()) sent.push_back(command);
+    if ((command.flags & model::kCommandStop) && drop_stops > 0) {
+      --drop_stops;
+      return true;
+    }
     model::BenchCommand inward = command;
     inward.seq = Inward(command.seq);
     return inner_.Send(inward);

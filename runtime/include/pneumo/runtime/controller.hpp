@@ -77,6 +77,7 @@ struct LoopStats {
   std::size_t timeouts{};      // periods that passed without a sample
   Percentiles jitter_us;       // |arrival interval - Ts| between consecutive samples
   Percentiles compute_us;      // sample received -> command sent
+  std::size_t stop_resends{};  // measurements after the stop, each answered by another stop
   std::size_t lag_known{};     // samples whose applied_seq said which command was applied
   Percentiles command_lag;     // n - 1 - applied_seq over those, in samples
   BenchCounters bench;
@@ -153,6 +154,10 @@ class Controller {
   double DriveForce(const model::Measurement& m) const noexcept;  // S_P p_P - S_N p_N - F_ext
   // True when braking should end with this sample (rest or time limit), recording why.
   bool BrakeDone(const model::Measurement& m, double t_s) noexcept;
+  // After the stop, for kStopConfirmPeriods periods: a measurement newer than the stop means
+  // the bench did not get it (a burst took every copy), and is answered with another stop.
+  void ConfirmStop() noexcept;
+  static constexpr int kStopConfirmPeriods = 25;
   // Braking cut short by a fault (or no sample): the stop goes at once.
   void EndBrake(BrakeEnd end, const Trip& fault, double t_s) noexcept;
 
