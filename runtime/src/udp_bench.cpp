@@ -58,11 +58,10 @@ UdpBench::UdpBench(const UdpBenchOptions& options)
     throw std::invalid_argument(description_ + ": not a numeric IPv4 address");
   fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw SystemError(description_ + ": socket");
-  if (connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
-    const auto error = SystemError(description_ + ": connect");
-    close(fd_);
-    throw error;
-  }
+  // Not connected: formats.md does not say the bench answers from the port it listens on (an
+  // I/O computer may send from another socket), so measurements are taken from its host.
+  bench_ip_ = addr.sin_addr.s_addr;
+  bench_port_ = addr.sin_port;
 }
 
 UdpBench::~UdpBench() {
@@ -76,14 +75,21 @@ bool UdpBench::Drain(BenchSample* out, bool* bad_sensor) noexcept {
   for (;;) {
     // One byte more than a measurement, so that a longer datagram shows as the wrong size.
     std::uint8_t buffer[model::kMeasurementDatagramBytes + 1];
-    const ssize_t n = recv(fd_, buffer, sizeof buffer, MSG_TRUNC);
+    sockaddr_in from{};
+    socklen_t from_length = sizeof from;
+    const ssize_t n = recvfrom(fd_, buffer, sizeof buffer, MSG_TRUNC,
+                               reinterpret_cast<sockaddr*>(&from), &from_length);
     if (n < 0) {
       if (errno == EINTR) continue;
-      // EAGAIN: nothing more queued. ECONNREFUSED: an ICMP "port unreachable" from an earlier
-      // send (the bench is not there yet, or gone): the deadlines deal with it.
+      // EAGAIN: nothing more queued (an unconnected socket gets no ICMP errors): the deadlines
+      // deal with a bench that is not there yet, or gone.
       return got;
     }
     const auto now = MonotonicNs();
+    if (from.sin_family != AF_INET || from.sin_addr.s_addr != bench_ip_) {
+      ++counters_.other_sender;
+      continue;
+    }
     const std::size_t size = static_cast<std::size_t>(n);
     if (size != model::kMeasurementDatagramBytes) {
       ++counters_.wrong_size;
@@ -146,11 +152,16 @@ std::uint32_t UdpBench::TakeLateStatus() noexcept {
 bool UdpBench::Send(const model::BenchCommand& command) noexcept {
   model::CommandDatagram datagram;
   model::EncodeCommand(command, &datagram);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_addr.s_addr = bench_ip_;
+  to.sin_port = bench_port_;
   for (;;) {
-    const ssize_t n = send(fd_, datagram.data(), datagram.size(), 0);
+    const ssize_t n = sendto(fd_, datagram.data(), datagram.size(), 0,
+                             reinterpret_cast<const sockaddr*>(&to), sizeof to);
     if (n == static_cast<ssize_t>(datagram.size())) return true;
     if (n < 0 && errno == EINTR) continue;
-    ++counters_.send_failed;  // EAGAIN (never waited for), ECONNREFUSED (bench not there)
+    ++counters_.send_failed;  // EAGAIN (never waited for)
     return false;
   }
 }

@@ -59,6 +59,17 @@ class FakeBench {
     if (model::DecodeCommand(d, &c) != model::DecodeStatus::kOk) return std::nullopt;
     return c;
   }
+  // Sends a measurement from another socket (another port) of the same host.
+  void SendFromAnotherPort(std::uint32_t seq, double t_s) {
+    const int other = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    model::MeasurementDatagram d;
+    model::EncodeMeasurement({.seq = seq, .measurement = {.t_s = t_s, .p_P_Pa = 4e5,
+                                                           .p_N_Pa = 4e5, .y_m = -0.125}},
+                             &d);
+    (void)sendto(other, d.data(), d.size(), 0, reinterpret_cast<const sockaddr*>(&peer_),
+                 sizeof peer_);
+    close(other);
+  }
   void Send(std::uint32_t seq, double t_s, std::uint32_t status = 0, double p_P_Pa = 4e5) {
     model::MeasurementDatagram d;
     model::EncodeMeasurement({.seq = seq,
@@ -103,6 +114,23 @@ TEST(UdpBench, KeepsTheStatusBitsOfAnOvertakenMeasurement) {
   ASSERT_EQ(bench.Wait(Soon(bench), &s), WaitStatus::kSample);
   EXPECT_EQ(s.seq, 8u);
   EXPECT_EQ(bench.TakeLateStatus(), model::kStatusEndStop);
+}
+
+// formats.md does not say the bench answers from the port it listens on: an I/O computer may
+// send its measurements from another socket.
+TEST(UdpBench, TakesMeasurementsFromAnotherPortOfTheBenchsHost) {
+  FakeBench fake;
+  UdpBench bench({.host = "127.0.0.1", .port = fake.port()});
+  ASSERT_TRUE(bench.Send({.seq = 0}));
+  ASSERT_TRUE(fake.Receive());
+  fake.SendFromAnotherPort(1, 0.0);
+  BenchSample s;
+  ASSERT_EQ(bench.Wait(Soon(bench), &s), WaitStatus::kSample);
+  EXPECT_EQ(s.seq, 1u);
+  ASSERT_TRUE(bench.Send({.seq = 1, .u_V = 0.5}));
+  const auto answer = fake.Receive();
+  ASSERT_TRUE(answer) << "commands still go to the bench's port";
+  EXPECT_EQ(answer->seq, 1u);
 }
 
 // The controller may stop on a non-finite measurement (formats.md): one queued before a valid

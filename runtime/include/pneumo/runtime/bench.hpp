@@ -42,6 +42,7 @@ struct BenchCounters {
   std::uint64_t non_finite{};
   std::uint64_t old_seq{};      // older than one already returned, or overtaken while queued
   std::uint64_t send_failed{};
+  std::uint64_t other_sender{};  // datagrams from another host than the bench's (not counted in dropped())
   std::uint64_t dropped() const { return wrong_size + wrong_magic + non_finite + old_seq; }
 };
 

@@ -1,6 +1,7 @@
 // `pneumo.bench/1` over UDP (formats.md) to `pneumo-rig serve` or a real rig's I/O computer.
 //
-// One non-blocking socket, connected to the bench, waited on with ppoll (nanosecond deadline).
+// One non-blocking socket, waited on with ppoll (nanosecond deadline): commands go to HOST:PORT,
+// measurements are taken from HOST, whatever port they come from.
 // Start() sends a hello (seq 0, u 0, flags 0) every 50 ms until the first measurement (the bench
 // learns the controller's address from it), answers the first clock_window_samples - 1
 // measurements with u = 0, and takes the bench's sample time as the median period of that window
@@ -52,6 +53,8 @@ class UdpBench final : public Bench {
   UdpBenchOptions options_;
   std::string description_;
   int fd_{-1};
+  std::uint32_t bench_ip_{};    // network byte order
+  std::uint16_t bench_port_{};  // network byte order
   double sample_time_s_{};
   bool has_last_seq_{};
   std::uint32_t last_seq_{};
