@@ -68,6 +68,18 @@ void PrintCoverage(const identify::Coverage& c) {
 
 }  // namespace
 
+void CheckIdentifyFilesApart(const IdentifyArgs& args) {
+  std::vector<CommandPath> inputs = {{args.initial_path, "the --initial model"},
+                                     {args.trajectory_path, "the --trajectory file"},
+                                     {args.operating_gains_path, "the --operating-gains file"}};
+  for (const std::string& path : args.logs) inputs.push_back({path, "a log being fitted"});
+  for (const std::string& path : args.validate_on) inputs.push_back({path, "a --validate-on log"});
+  for (const std::string& path : args.flows) inputs.push_back({path, "a --flow bench file"});
+  CheckOutputsApart(inputs, {{args.output, "--output"},
+                             {args.box_out, "--box-out"},
+                             {args.plot_dir, "--plot", /* directory = */ true}});
+}
+
 void CheckIdentifyOutputs(const IdentifyArgs& args) {
   CheckOutput("--output", args.output);
   if (!args.box_out.empty()) CheckOutput("--box-out", args.box_out);
@@ -95,6 +107,7 @@ void SetValveLag(const std::string& text, identify::IdentifyOptions* options) {
 
 int RunIdentify(const IdentifyArgs& args) {
   // Every input and every output before the fit: a failing command leaves its outputs as they were.
+  CheckIdentifyFilesApart(args);
   const model::Model initial = model::ReadModel(args.initial_path);
   const auto logs = ReadLogs(args.logs, initial, args.initial_path);
   const auto validation = ReadLogs(args.validate_on, initial, args.initial_path);

@@ -85,8 +85,26 @@ void WriteJUnit(const std::string& path, const validate::JUnitSuite& steps,
   std::printf("wrote %s\n", path.c_str());
 }
 
+// No input among the files the pipeline writes into DIR, nor inside DIR/report.
+void CheckPipelineFilesApart(const PipelineArgs& a) {
+  std::vector<CommandPath> inputs = {{a.initial_path, "the --initial model"},
+                                     {a.box_path, "the --box file"},
+                                     {a.trajectory_path, "the --trajectory file"},
+                                     {a.spec_path, "the --spec file"}};
+  for (const std::string& path : a.logs) inputs.push_back({path, "a log being fitted"});
+  for (const std::string& path : a.validate_on) inputs.push_back({path, "a --validate-on log"});
+  for (const std::string& path : a.flows) inputs.push_back({path, "a --flow bench file"});
+  std::vector<CommandPath> outputs;
+  for (const char* file : {"model.json", "box.json", "certified_gains.json", "gains.json", "envelope_box.json",
+                           "junit.xml"})
+    outputs.push_back({a.output_dir + "/" + file, "--output"});
+  outputs.push_back({a.output_dir + "/report", "--output", /* directory = */ true});
+  CheckOutputsApart(inputs, outputs);
+}
+
 int RunPipeline(const PipelineArgs& a) {
   namespace fs = std::filesystem;
+  CheckPipelineFilesApart(a);
   // Every input every step reads, and the output directory, are checked before identification
   // runs: a pipeline that fails on them leaves no half output folder.
   const model::Model initial = model::ReadModel(a.initial_path);

@@ -35,6 +35,10 @@ struct SimulateArgs {
 };
 
 int RunSimulate(const SimulateArgs& args) {
+  CheckOutputsApart({{args.gains_path, "the gains file being simulated"},
+                     {args.trajectory_path, "the --trajectory file"},
+                     {args.rig_path, "the --rig file"}},
+                    {{args.log_path, "--log"}});
   const model::Gains gains = model::ReadGains(args.gains_path);
   // --trajectory, else the one the gains were validated on, else the paper's.
   const std::optional<model::ValidationBlock> validation = model::ValidationOf(gains, args.gains_path);

@@ -30,6 +30,10 @@ void PrintBounds(const synthesize::Certificate& c) {
 }  // namespace
 
 int RunSynthesize(const SynthesizeArgs& a) {
+  CheckOutputsApart({{a.model_path, "the model file"},
+                     {a.box_path, "the --box file"},
+                     {a.trajectory_path, "the --trajectory file"}},
+                    {{a.output_path, "--output"}});
   const model::Model nominal = model::ReadModel(a.model_path);
   const model::UncertaintyBox box =
       a.box_path.empty() ? model::UncertaintyBox{} : model::ReadBox(a.box_path);

@@ -94,6 +94,13 @@ std::string TuneCommandLine(const TuneArgs& a) {
 
 int RunTune(const TuneArgs& a) {
   // Every input read and every output checked before any simulation.
+  CheckOutputsApart({{a.model_path, "the model file"},
+                     {a.box_path, "the --box file"},
+                     {a.trajectory_path, "the --trajectory file"},
+                     {a.spec_path, "the --spec file"},
+                     {a.start_path, "the --start gains file"},
+                     {a.rig_path, "the --rig file"}},
+                    {{a.output_path, "--output"}});
   model::Model nominal = model::ReadModel(a.model_path);
   model::UncertaintyBox box = model::ReadBox(a.box_path);
   const model::UncertaintyBox identified_box = box;

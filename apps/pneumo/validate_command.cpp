@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "cli_checks.hpp"
 #include "commands.hpp"
@@ -153,6 +154,27 @@ void PrintSummary(const validate::ValidationResult& r, const validate::Spec& spe
   for (const std::string& reason : r.verdict.reasons) std::printf("  - %s\n", reason.c_str());
 }
 
+// --replay K writes into --report, else replay_K.
+std::string ReplayDirectory(const ValidateArgs& args) {
+  return args.report_dir.empty() ? "replay_" + std::to_string(*args.replay) : args.report_dir;
+}
+
+// No output over an input or over another output (before the gains file is read).
+void CheckValidateFilesApart(const ValidateArgs& args) {
+  std::vector<CommandPath> inputs = {{args.gains_path, "the gains file being validated"},
+                                     {args.box_path, "the --box file"},
+                                     {args.spec_path, "the --spec file"},
+                                     {args.trajectory_path, "the --trajectory file"},
+                                     {args.rig_path, "the --rig file"}};
+  for (const std::string& part : args.merge) inputs.push_back({part, "a --merge part"});
+  std::vector<CommandPath> outputs = {{args.part_output, "-o"}, {args.junit_path, "--junit"}};
+  if (args.replay && args.report_dir.empty())
+    outputs.push_back({ReplayDirectory(args), "the replay's directory", /* directory = */ true});
+  else
+    outputs.push_back({args.report_dir, "--report", /* directory = */ true});
+  CheckOutputsApart(inputs, outputs);
+}
+
 int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec& spec) {
   TextToStderr text(args.json);
   // Unless flags say otherwise, replay what the validation block says was run.
@@ -169,8 +191,7 @@ int RunReplay(ValidateArgs args, const model::Gains& gains, const validate::Spec
   std::string box_source;
   validate::Scenario scenario = MakeScenario(args, gains, blocks, &box_source);
   if (blocks.validation && args.box_path.empty()) box_source = "the validation block's box";
-  const std::string replay_dir =
-      args.report_dir.empty() ? "replay_" + std::to_string(*args.replay) : args.report_dir;
+  const std::string replay_dir = ReplayDirectory(args);
   CheckOutputDirectory(args.report_dir.empty() ? "the replay's directory" : "--report", replay_dir);
   scenario.metrics.sliding_band_m_s = spec.sliding_band_m_s;
   validate::SamplingOptions sampling{args.runs, args.seed, validate::ParseSamplingMethod(args.sampling), true};
@@ -229,6 +250,7 @@ std::string ValidateCommandLine(const ValidateArgs& a) {
 }
 
 int RunValidate(const ValidateArgs& args) {
+  CheckValidateFilesApart(args);
   const model::Gains gains = model::ReadGains(args.gains_path);
   if (!args.merge.empty()) return RunValidateMerge(args, gains);
   const validate::Spec spec = args.spec_path.empty() ? validate::DefaultSpec() : validate::ReadSpec(args.spec_path);
