@@ -290,6 +290,10 @@ CsvTable ParseCsvTable(std::string_view text,
   std::size_t field_count = 0;
   const std::vector<ColumnBinding> bindings =
       BindColumns(lines[i], name, header_line, specs, &field_count);
+  table.header_line = header_line;
+  table.units.resize(specs.size());
+  for (std::size_t s = 0; s < specs.size(); ++s)
+    if (bindings[s].field >= 0) table.units[s] = std::string(bindings[s].unit.name);
 
   // Data rows; trailing blank lines are allowed, a blank line followed by data is not.
   std::size_t last = lines.size();

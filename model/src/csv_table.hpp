@@ -50,6 +50,8 @@ struct CsvMetadataLine {
 struct CsvTable {
   std::vector<CsvMetadataLine> metadata;     // file order
   std::vector<std::vector<double>> columns;  // one per spec, SI; empty for an absent optional
+  std::vector<std::string> units;            // one per spec, as the header gives it; "" if absent
+  int header_line{};                         // file line of the header
   int first_data_line{};                     // file line of row 0 (rows are consecutive lines)
 };
 

@@ -1,6 +1,8 @@
 #include "pneumo/model/log_io.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "csv_table.hpp"
 #include "pneumo/model/atomic_file.hpp"
@@ -38,6 +40,30 @@ constexpr CsvColumnSpec kColumns[kColumnCount] = {
      kPositionWhy},
 };
 
+// formats.md: rows need not be evenly spaced, but the nominal step is sample_time_s. A median
+// step more than twice or less than half of it is a t column in the wrong unit (seconds under
+// t[ms] make rows 1000 times too close), not jitter or dropped rows.
+void CheckMedianStep(const RigLog& log, const detail::CsvTable& table, const std::string& name) {
+  if (!log.sample_time_s || log.size() < 2) return;
+  std::vector<double> steps(log.size() - 1);
+  for (std::size_t i = 0; i + 1 < log.size(); ++i) steps[i] = log.t_s[i + 1] - log.t_s[i];
+  const std::size_t middle = steps.size() / 2;
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(middle), steps.end());
+  double median_s = steps[middle];
+  if (steps.size() % 2 == 0) {
+    const double below = *std::max_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(middle));
+    median_s = 0.5 * (below + median_s);
+  }
+  const double ts = *log.sample_time_s;
+  if (median_s <= 2.0 * ts && median_s >= 0.5 * ts) return;
+  char median[32];
+  std::snprintf(median, sizeof median, "%.4g", median_s);  // differences carry rounding: 4.000000000000097e-06
+  throw FormatError(Location(name, table.header_line, "t") + ": the median step between rows is " +
+                    median + " s (t in " + table.units[kT] + "), but sample_time_s is " +
+                    detail::FormatDouble(ts) + " s: more than a factor of 2 " +
+                    (median_s > ts ? "longer" : "shorter") + "; is the t column's unit right?");
+}
+
 }  // namespace
 
 RigLog ParseLog(const std::string& text, const std::string& name) {
@@ -71,6 +97,7 @@ RigLog ParseLog(const std::string& text, const std::string& name) {
                       ": the log lasts " + detail::FormatDouble(duration_s) +
                       " s, more than a day (86400 s): a wrong time unit?");
   }
+  CheckMedianStep(log, table, name);
   return log;
 }
 

@@ -283,6 +283,55 @@ TEST(LogReader, RejectsRepeatedTime) {
               Throws("same.csv:12: column 't'", "line 11"));
 }
 
+// formats.md: the nominal step is sample_time_s (0.004 s in kHead). Milliseconds under t[s]
+// make the rows 4 s apart, 1000 x the sample time: refused on the header's line (8).
+TEST(LogReader, RejectsAMedianStepMoreThanTwiceTheSampleTime) {
+  const std::vector<std::string> rows = {
+      "0,0.000,401234.5,399876.1,-0.12500,0.0000,-0.12500",
+      "4,1.5,402000,399000,-0.12499,0.001,-0.12500",
+      "8,2.5,403000,398000,-0.12490,0.002,-0.12495",
+  };
+  EXPECT_THAT([&] { ParseLog(WithRows(rows), "ms.csv"); },
+              Throws("ms.csv:8: column 't': the median step between rows is 4 s (t in s), but "
+                     "sample_time_s is 0.004 s: more than a factor of 2 longer",
+                     "is the t column's unit right?"));
+}
+
+// Seconds under t[ms]: rows 4 us apart, 1/1000 of the sample time.
+TEST(LogReader, RejectsAMedianStepLessThanHalfTheSampleTime) {
+  std::string text = kHead;
+  text.replace(text.find("t[s]"), 4, "t[ms]");
+  for (const auto& r : kGoodRows) text += r + "\n";
+  EXPECT_THAT([&] { ParseLog(text, "tms.csv"); },
+              Throws("tms.csv:8: column 't': the median step between rows is 4",
+                     "s (t in ms), but sample_time_s is 0.004 s: more than a factor of 2 shorter; is "
+                     "the t column's unit right?"));
+}
+
+// Uneven rows pass as long as the median step is within a factor of 2 of sample_time_s: a
+// dropped sample (a 12 ms gap among 4 ms steps), and steps of exactly 2 x 4 ms (the bound).
+TEST(LogReader, AcceptsUnevenRowsAndAMedianStepOfTwiceTheSampleTime) {
+  const std::string tail = ",1.5,402000,399000,-0.12499,0.001,-0.12500";
+  const auto log = [&](const std::vector<std::string>& times) {
+    std::vector<std::string> rows;
+    for (const auto& t : times) rows.push_back(t + tail);
+    return WithRows(rows);
+  };
+  EXPECT_EQ(ParseLog(log({"0", "0.004", "0.008", "0.020", "0.024"}), "gap.csv").size(), 5u);
+  EXPECT_EQ(ParseLog(log({"0", "0.008", "0.016"}), "twice.csv").size(), 3u);
+  EXPECT_THAT([&] { ParseLog(log({"0", "0.009", "0.018"}), "more.csv"); }, Throws("more.csv:8: column 't'"));
+  // 2 ms steps: half the sample time, the other bound.
+  EXPECT_EQ(ParseLog(log({"0", "0.002", "0.004"}), "half.csv").size(), 3u);
+  EXPECT_THAT([&] { ParseLog(log({"0", "0.0019", "0.0038"}), "less.csv"); }, Throws("less.csv:8: column 't'"));
+}
+
+// Without sample_time_s there is no nominal step to compare with.
+TEST(LogReader, DoesNotCheckTheStepOfALogWithoutSampleTime) {
+  const std::string text =
+      "# pneumo.log/1\nt[s],u[V],p_P[Pa],p_N[Pa],y[m]\n0,0,4e5,4e5,0\n4,0,4e5,4e5,0\n8,0,4e5,4e5,0\n";
+  EXPECT_EQ(ParseLog(text, "no_ts.csv").size(), 3u);
+}
+
 TEST(LogReader, RejectsNonPositivePressure) {
   auto rows = kGoodRows;
   rows[0] = "0.000,0.000,0,399876.1,-0.12500,0.0000,-0.12500";

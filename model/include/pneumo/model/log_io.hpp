@@ -36,7 +36,8 @@ struct RigLog {
 // non-number, NaN/Inf (also after the unit's scaling), time not strictly increasing, pressure
 // <= 0, empty data, and values beyond what a pneumatic axis can mean (model/limits.hpp:
 // pressures above 100 bar, |u| above 1 kV, |y| above 5 m, a log longer than a day, metadata
-// out of range such as a mass prior <= 0).
+// out of range such as a mass prior <= 0), and a median step between rows more than twice or
+// less than half of `sample_time_s` when the file gives it (a t column in the wrong unit).
 RigLog ReadLog(const std::string& path);
 // Parses text already in memory; `name` is used in error messages.
 RigLog ParseLog(const std::string& text, const std::string& name);
