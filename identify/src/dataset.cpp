@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "signals.hpp"
+#include "pneumo/model/errors.hpp"
 
 namespace pneumo::identify::detail {
 namespace {
@@ -15,7 +17,45 @@ constexpr int kPressureHalfWidth = 3;
 constexpr int kPositionHalfWidth = 5;
 constexpr int kOrder = 3;
 
+// The unit a pressure read as `value_Pa` was likely written in, when it is not Pa: the first
+// whose reading lands between half the exhaust and 1.5 x the supply, "" when none does.
+std::string LikelyPressureUnit(double value_Pa, double exhaust_Pa, double supply_Pa) {
+  const struct {
+    const char* name;
+    double Pa;
+  } units[] = {{"kPa", 1e3}, {"bar", 1e5}, {"MPa", 1e6}};
+  for (const auto& u : units)
+    if (value_Pa * u.Pa >= 0.5 * exhaust_Pa && value_Pa * u.Pa <= 1.5 * supply_Pa) return u.name;
+  return "";
+}
+
 }  // namespace
+
+std::optional<LogProblem> CheckPressuresAboveExhaust(const model::RigLog& log, const std::string& name,
+                                                     const model::Model& initial) {
+  const double exhaust_Pa = log.exhaust_pressure_Pa.value_or(initial.exhaust_pressure_Pa);
+  const double supply_Pa = log.supply_pressure_Pa.value_or(initial.supply_pressure_Pa);
+  const double floor_Pa = 0.1 * exhaust_Pa;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    for (const auto& [column, values] : {std::pair{"p_P", &log.p_P_Pa}, std::pair{"p_N", &log.p_N_Pa}}) {
+      const double p = (*values)[i];
+      if (p >= floor_Pa) continue;
+      const int line = log.first_data_line > 0 ? log.first_data_line + static_cast<int>(i) : 0;
+      std::ostringstream out;
+      out << model::Location(name, line, column) << ": " << p
+          << " Pa (as read) is below a tenth of the exhaust pressure, " << exhaust_Pa << " Pa ("
+          << (log.exhaust_pressure_Pa ? "the log's exhaust_pressure_Pa" : "the initial model's, the log gives none")
+          << "): a chamber's absolute pressure never falls there. ";
+      const std::string unit = LikelyPressureUnit(p, exhaust_Pa, supply_Pa);
+      if (!unit.empty())
+        out << "It reads as " << p << " " << unit << ": is the column's unit in the header right?";
+      else
+        out << "Is the column's unit in the header right, and the pressure absolute (not gauge)?";
+      return LogProblem{false, out.str()};
+    }
+  }
+  return std::nullopt;
+}
 
 std::shared_ptr<const model::RigLog> SpoolLog(const model::RigLog& log, double lag_s) {
   auto out = std::make_shared<model::RigLog>(log);
@@ -98,6 +138,7 @@ std::optional<LogProblem> CheckLog(const PreparedLog& p, const model::Model& ini
     return LogProblem{false, out.str()};
   }
   const model::RigLog& log = *p.log;
+  if (auto problem = CheckPressuresAboveExhaust(log, p.name, initial)) return problem;
   if (log.supply_pressure_Pa &&
       std::abs(*log.supply_pressure_Pa / initial.supply_pressure_Pa - 1.0) > 0.02) {
     out << "supply_pressure_Pa " << *log.supply_pressure_Pa << " differs from the initial model's "

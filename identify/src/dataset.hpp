@@ -89,7 +89,13 @@ struct LogProblem {
   bool excitation{};  // true: lack of excitation; false: invalid input
   std::string message;
 };
-// Why the log cannot be used, nullopt when it can. `need_motion`: mass and friction must be
+// A chamber pressure below a tenth of the exhaust pressure (the log's exhaust_pressure_Pa, else
+// the initial model's) is no absolute pressure in Pa: a value in kPa or bar under a [Pa] header,
+// or a gauge pressure. The problem names the file, line and column, the value and the unit it
+// likely is; nullopt when every pressure is above. (The reader refuses only p <= 0, formats.md.)
+std::optional<LogProblem> CheckPressuresAboveExhaust(const model::RigLog& log, const std::string& name,
+                                                     const model::Model& initial);
+// Why the log cannot be used, nullopt when it can (CheckPressuresAboveExhaust among the checks). `need_motion`: mass and friction must be
 // identifiable from it.
 std::optional<LogProblem> CheckLog(const PreparedLog& log, const model::Model& initial,
                                     bool need_motion);

@@ -277,6 +277,9 @@ IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Mode
   double u_max = 0.0;
   for (const auto& log : logs)
     for (double u : log.log.u_V) u_max = std::max(u_max, std::abs(u));
+  for (const auto& v : validation_logs)  // the logs fitted are checked with the others below
+    if (const auto problem = detail::CheckPressuresAboveExhaust(v.log, v.name, initial))
+      return fail(IdentifyStatus::kInvalidInput, problem->message);
   std::vector<PreparedLog> prepared;
   prepared.reserve(logs.size());
   for (const auto& log : logs) {

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "dataset.hpp"
 #include "pneumo/identify/identify.hpp"
 #include "support/paper_model.hpp"
 
@@ -88,6 +89,50 @@ TEST(IdentifyBadInput, SupplyPressureDifferentFromTheInitialModelIsInvalidInput)
   const IdentifyResult r = Identify({log}, test::PaperModel(), {}, IdentifyOptions{});
   EXPECT_EQ(r.status, IdentifyStatus::kInvalidInput);
   EXPECT_THAT(r.message, HasSubstr("log 'six_bar.csv': supply_pressure_Pa 600000 differs"));
+}
+
+// 327 kPa written under p_P[Pa]: 327 Pa absolute, a tenth of a tenth of the exhaust. Refused
+// before the fit (which failed inside Ceres, naming nothing), at the row's line: the data start
+// on line 9, so row 12 is line 21.
+TEST(IdentifyBadInput, APressureInKpaUnderAPaHeaderIsInvalidInputNamingLineColumnAndUnit) {
+  NamedLog log = MovingLog("kpa.csv");
+  log.log.exhaust_pressure_Pa = 1.0e5;
+  log.log.first_data_line = 9;
+  log.log.p_P_Pa[12] = 327.0;
+  const IdentifyResult r = Identify({log}, test::PaperModel(), {}, IdentifyOptions{});
+  EXPECT_EQ(r.status, IdentifyStatus::kInvalidInput);
+  EXPECT_THAT(r.message, HasSubstr("kpa.csv:21: column 'p_P': 327 Pa (as read) is below a tenth of the "
+                                   "exhaust pressure, 100000 Pa (the log's exhaust_pressure_Pa)"));
+  EXPECT_THAT(r.message, HasSubstr("It reads as 327 kPa: is the column's unit in the header right?"));
+}
+
+// A whole column in bar under p_N[Pa] (4 bar read as 4 Pa), in a held-out log, with no
+// exhaust_pressure_Pa of its own: the initial model's (1 bar) is the reference. Row 0, line 9.
+TEST(IdentifyBadInput, AHeldOutLogWithPressuresInBarIsInvalidInputToo) {
+  NamedLog held_out = MovingLog("bar.csv");
+  held_out.log.first_data_line = 9;
+  for (double& p : held_out.log.p_N_Pa) p /= 1e5;
+  const IdentifyResult r =
+      Identify({MovingLog("a.csv")}, test::PaperModel(), {}, IdentifyOptions{}, {held_out});
+  EXPECT_EQ(r.status, IdentifyStatus::kInvalidInput);
+  EXPECT_THAT(r.message, HasSubstr("bar.csv:9: column 'p_N': 4 Pa (as read) is below a tenth of the exhaust "
+                                   "pressure, 100000 Pa (the initial model's, the log gives none)"));
+  EXPECT_THAT(r.message, HasSubstr("It reads as 4 bar"));
+}
+
+// The bound itself: a tenth of the exhaust passes, anything below does not; a value that is
+// no pressure in kPa, bar or MPa either asks about gauge pressure.
+TEST(IdentifyBadInput, ChamberPressuresDownToATenthOfTheExhaustPass) {
+  NamedLog log = MovingLog("low.csv");
+  log.log.exhaust_pressure_Pa = 1.0e5;
+  log.log.p_N_Pa[3] = 1.0e4;
+  EXPECT_FALSE(detail::CheckPressuresAboveExhaust(log.log, log.name, test::PaperModel()));
+  log.log.p_N_Pa[3] = 9.9e3;  // 9.9 kPa, 0.099 bar, 0.0099 MPa: none between 0.5 and 10.5 bar
+  const auto problem = detail::CheckPressuresAboveExhaust(log.log, log.name, test::PaperModel());
+  ASSERT_TRUE(problem);
+  EXPECT_FALSE(problem->excitation);
+  EXPECT_THAT(problem->message, HasSubstr("low.csv: column 'p_N': 9900 Pa (as read)"));
+  EXPECT_THAT(problem->message, HasSubstr("the pressure absolute (not gauge)?"));
 }
 
 TEST(IdentifyBadInput, EmptyFlowFileIsInvalidInput) {
