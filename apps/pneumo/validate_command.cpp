@@ -49,6 +49,17 @@ Blocks ReadBlocks(const model::Gains& gains, const std::string& path) {
   return {model::CertificateOf(gains, path), model::ValidationOf(gains, path)};
 }
 
+// Where the box of the validation block came from, said once: a block that validate wrote from
+// an earlier block already reads "the validation block's box (SOURCE)"; that is unwrapped, not
+// wrapped again, so validating a file over and over keeps SOURCE as the user first gave it.
+std::string FromValidationBlock(std::string box_source) {
+  static const std::string kWrapper = "the validation block's box (";
+  while (box_source.size() > kWrapper.size() && box_source.compare(0, kWrapper.size(), kWrapper) == 0 &&
+         box_source.back() == ')')
+    box_source = box_source.substr(kWrapper.size(), box_source.size() - kWrapper.size() - 1);
+  return kWrapper + box_source + ")";
+}
+
 // The box and where it came from: --box, else the box the validation block covered, else the
 // certificate's box x box_fraction, else Table I.
 model::UncertaintyBox ChooseBox(const ValidateArgs& args, const Blocks& blocks, std::string* source) {
@@ -60,7 +71,7 @@ model::UncertaintyBox ChooseBox(const ValidateArgs& args, const Blocks& blocks, 
   // What an earlier validation covered (tune validates the whole box and the envelope, which
   // its certificate, often box_fraction 0, does not describe).
   if (blocks.validation) {
-    *source = "the validation block's box (" + blocks.validation->box_source + ")";
+    *source = FromValidationBlock(blocks.validation->box_source);
     return blocks.validation->box;
   }
   if (const auto& c = blocks.certificate) {

@@ -175,6 +175,27 @@ TEST(SynthesizeThenValidate, CertifiedGainsPassOverTheirBoxAndFailOverTableI) {
   EXPECT_THAT(t1.out, HasSubstr("verdict: FAIL"));
 }
 
+// Validating a validated file takes the block's box and says where it came from: the source
+// the user gave (--box), once, however often the file is validated again.
+TEST(ValidateCommand, RevalidatingKeepsTheBoxSourceOnce) {
+  const auto dir = TempDir();
+  const std::string gains = (dir / "gains.json").string(), box = kData + "/box_table1.json";
+  std::filesystem::copy_file(kData + "/gains_hand_tuned.json", gains);
+  const auto box_source = [&] {
+    return pneumo::model::ReadGains(gains).validation.at("box_source").get<std::string>();
+  };
+  const Output first = RunCommand(kPneumo + " validate " + gains + " --runs 0 --box " + box);
+  ASSERT_THAT(first.exit_code, ::testing::AnyOf(0, 1)) << first.out;
+  EXPECT_EQ(box_source(), "--box " + box);
+  const std::string once = "the validation block's box (--box " + box + ")";
+  for (int again = 0; again < 2; ++again) {
+    const Output r = RunCommand(kPneumo + " validate " + gains + " --runs 0");
+    ASSERT_THAT(r.exit_code, ::testing::AnyOf(0, 1)) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("box: " + once + ": mass"));
+    EXPECT_EQ(box_source(), once) << "after validating again " << again + 1 << " time(s)";
+  }
+}
+
 // Gains edited after synthesis: check-gains recomputes the bounds for the new gains but says the
 // file's certificate is stale and exits 1; validate says so before it reruns.
 TEST(CheckGains, NoticesACertificateStaleAfterAnEdit) {
