@@ -149,7 +149,7 @@ endif()
 # plain consumer cannot link.
 if(NOT PNEUMO_SANITIZE AND NOT PNEUMO_TSAN AND NOT PNEUMO_FUZZ)
   set(PNEUMO_CONSUMER_WORK_DIR ${PNEUMO_TEST_TMPDIR}/consumer)
-  foreach(step install model-runtime solvers add-subdirectory)
+  foreach(step install model-runtime solvers add-subdirectory unknown-component)
     add_test(NAME Package.${step} COMMAND ${CMAKE_COMMAND}
       -DSTEP=${step} -DPNEUMO_SOURCE_DIR=${PROJECT_SOURCE_DIR}
       -DPNEUMO_BINARY_DIR=${PROJECT_BINARY_DIR}
@@ -164,6 +164,6 @@ if(NOT PNEUMO_SANITIZE AND NOT PNEUMO_TSAN AND NOT PNEUMO_FUZZ)
     set_tests_properties(Package.${step} PROPERTIES LABELS package TIMEOUT 600)
   endforeach()
   set_tests_properties(Package.install PROPERTIES FIXTURES_SETUP pneumo_installed)
-  set_tests_properties(Package.model-runtime Package.solvers PROPERTIES
+  set_tests_properties(Package.model-runtime Package.solvers Package.unknown-component PROPERTIES
     FIXTURES_REQUIRED pneumo_installed)
 endif()

@@ -8,6 +8,8 @@
 #                  their solvers); runs solvers_consumer
 #   add-subdirectory  tests/consumer with pneumo's source through add_subdirectory: the consumer's
 #                  source compiles (C++20 and the include folders from the targets)
+#   unknown-component  find_package(pneumo REQUIRED COMPONENTS model bogus) against that prefix
+#                  fails, naming bogus and listing the installation's components
 # cmake -DSTEP=... -DPNEUMO_SOURCE_DIR=... -DPNEUMO_BINARY_DIR=... -DWORK_DIR=... -DVERSION=...
 #   -DGENERATOR=... -DCXX_COMPILER=... [-DCXX_LAUNCHER=...] -DBUILD_TYPE=...
 #   -DMODEL_LIBRARY=libpneumo_model.a -DBINDIR=... -DINCLUDEDIR=... -DLIBDIR=... -DDATADIR=...
@@ -121,6 +123,28 @@ elseif(STEP STREQUAL "add-subdirectory")
   endif()
   list(JOIN command " " command)
   message("model_runtime_consumer.cpp compiles through add_subdirectory: ${command}")
+elseif(STEP STREQUAL "unknown-component")
+  # A project of its own (no language: only find_package runs), written here.
+  set(dir ${WORK_DIR}/unknown-component)
+  file(REMOVE_RECURSE ${dir})
+  file(WRITE ${dir}/src/CMakeLists.txt
+       "cmake_minimum_required(VERSION 3.20)\nproject(unknown_component LANGUAGES NONE)\n"
+       "find_package(pneumo 0.1 REQUIRED COMPONENTS model bogus)\n")
+  execute_process(COMMAND ${CMAKE_COMMAND} -S ${dir}/src -B ${dir}/build -G ${GENERATOR}
+                          -DCMAKE_PREFIX_PATH=${prefix}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "find_package(pneumo REQUIRED COMPONENTS model bogus) succeeded:\n${out}")
+  endif()
+  # CMake wraps the message's lines; the words are matched across any whitespace.
+  string(REGEX REPLACE "[ \t\r\n]+" " " flat "${out}")
+  foreach(expected "pneumo has no component bogus" "the components of this installation: model, rig")
+    string(FIND "${flat}" "${expected}" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "find_package of an unknown component does not say '${expected}':\n${out}")
+    endif()
+  endforeach()
+  message("find_package(pneumo REQUIRED COMPONENTS model bogus) fails saying:\n${out}")
 else()
   message(FATAL_ERROR "unknown STEP '${STEP}'")
 endif()
