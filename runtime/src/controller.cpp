@@ -94,11 +94,17 @@ std::string ValueWithUnit(const Trip& trip) {
 }  // namespace
 
 std::string LoopStats::CommandLagText() const {
-  if (lag_known == 0) return "unknown (the bench leaves applied_seq 0)";
+  char impossible[128] = "";
+  if (lag_impossible > 0)
+    std::snprintf(impossible, sizeof impossible,
+                  "; bench fault: %zu samples report applied_seq >= their own seq", lag_impossible);
+  if (lag_known == 0)
+    return std::string(lag_impossible > 0 ? "unknown" : "unknown (the bench leaves applied_seq 0)") +
+           impossible;
   char buffer[96];
   std::snprintf(buffer, sizeof buffer, "p50 %.0f, max %.0f samples", command_lag.p50,
                 command_lag.max);
-  return buffer;
+  return buffer + std::string(impossible);
 }
 
 std::string BrakeReport::Text() const {
@@ -290,6 +296,8 @@ bool Controller::Process(const BenchSample& sample, Trip* trip) noexcept {
   Trip found = supervisor_.Check(m, gap, late, out.u_V);
   // formats.md's latency: with no delay, measurement n reports the command of n - 1 applied.
   const bool lag_known = sample.applied_seq != 0 && model::SeqNewer(sample.seq, sample.applied_seq);
+  // Not a lag: a command applied before the measurement it answers existed (the bench's fault).
+  if (sample.applied_seq != 0 && !lag_known) ++stats_.lag_impossible;
   const std::uint32_t lag = lag_known ? model::SeqSteps(sample.applied_seq, sample.seq) - 1 : 0u;
   if (lag_known) {
     ++stats_.lag_known;

@@ -214,6 +214,20 @@ TEST(CommandLag, BeyondTheBudgetStops) {
   ExpectFreshRepeatedStop(bench);
 }
 
+// Measurement n can only report a command answering n - 1 or older: applied_seq n is a bench
+// fault, said as such, not "the bench leaves applied_seq 0".
+TEST(CommandLag, AnAppliedSeqNotOlderThanTheMeasurementIsABenchFault) {
+  test::ScriptedBench bench;
+  bench.applied_is_own_seq = true;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kCompleted) << r.StopMessage();
+  EXPECT_EQ(r.stats.lag_known, 0u);
+  EXPECT_EQ(r.stats.lag_impossible, r.stats.samples);
+  EXPECT_EQ(r.stats.CommandLagText(),
+            "unknown; bench fault: " + std::to_string(r.stats.samples) +
+                " samples report applied_seq >= their own seq");
+}
+
 TEST(CommandLag, IsUnknownWhenTheBenchLeavesAppliedSeqZero) {
   test::ScriptedBench bench;
   bench.reports_applied = false;

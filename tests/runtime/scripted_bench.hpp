@@ -26,6 +26,7 @@ class ScriptedBench final : public runtime::Bench {
   std::uint32_t first_seq = 1;  // the in-process rig's seq 1 is sent as this (to test the wrap)
   long interrupt_at = -1;       // sets *interrupt at that Wait()
   bool reports_applied = true;  // false: applied_seq left 0, as an older bench does
+  bool applied_is_own_seq = false;  // a faulty bench: applied_seq = the measurement's own seq
   std::uint32_t extra_lag = 0;  // applied_seq reported this many samples behind the truth
   std::atomic<bool>* interrupt = nullptr;
   long early_at = -1;           // the sample of that Wait() arrives early_ns before its time
@@ -121,6 +122,7 @@ class ScriptedBench final : public runtime::Bench {
     if (s.applied_seq > extra_lag) s.applied_seq -= extra_lag;
     if (s.applied_seq != 0) s.applied_seq = Add(s.applied_seq, Offset());
     if (!reports_applied) s.applied_seq = 0;
+    if (applied_is_own_seq) s.applied_seq = s.seq;
     return s;
   }
   std::uint32_t Inward(std::uint32_t seq) const {

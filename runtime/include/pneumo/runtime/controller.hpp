@@ -79,6 +79,7 @@ struct LoopStats {
   Percentiles compute_us;      // sample received -> command sent
   std::size_t stop_resends{};  // measurements after the stop, each answered by another stop
   std::size_t lag_known{};     // samples whose applied_seq said which command was applied
+  std::size_t lag_impossible{};  // applied_seq >= seq: a command applied before it was sent
   Percentiles command_lag;     // n - 1 - applied_seq over those, in samples
   BenchCounters bench;
   // "p50 0, max 1 samples", or "unknown (...)" when the bench leaves applied_seq 0.
