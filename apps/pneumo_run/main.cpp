@@ -168,9 +168,11 @@ int Run(const Args& args) {
   if (s.stop_resends > 0)
     std::printf("        the bench sent %zu measurements after the stop: each was answered by "
                 "another stop\n", s.stop_resends);
-  std::printf("  tracking (measured y): max |e| %.3f mm (during moves %.3f mm), RMS %.3f mm, "
+  const std::string until =
+      r.brake.end == runtime::BrakeEnd::kNone ? "" : ", until the stop (braking not counted)";
+  std::printf("  tracking (measured y%s): max |e| %.3f mm (during moves %.3f mm), RMS %.3f mm, "
               "steady state %.1f um\n",
-              m.max_error_m * 1e3, m.max_error_moves_m * 1e3, m.rms_error_m * 1e3,
+              until.c_str(), m.max_error_m * 1e3, m.max_error_moves_m * 1e3, m.rms_error_m * 1e3,
               m.steady_state_error_m * 1e6);
   if (!args.log_path.empty()) {
     if (r.log.size() == 0) {

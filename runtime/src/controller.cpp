@@ -531,7 +531,15 @@ RunReport Controller::Finish() {
   if (stats_.stop_resends > 0)
     log.metadata.emplace_back("stop_resent", std::to_string(stats_.stop_resends) +
                                                  " times: the bench sent measurements after the stop");
-  report.metrics = ComputeTrackingMetrics(run_trajectory_, log.t_s, log.y_m, log.y_ref_m);
+  // Tracking is the trajectory's: braking after a trip or Ctrl-C holds another reference.
+  std::size_t tracked = log.size();
+  if (brake_.end != BrakeEnd::kNone)
+    while (tracked > 0 && log.t_s[tracked - 1] > stop_time_s_ + 1e-9) --tracked;
+  const auto prefix = [tracked](const std::vector<double>& v) {
+    return std::span<const double>(v.data(), std::min(tracked, v.size()));
+  };
+  report.metrics =
+      ComputeTrackingMetrics(run_trajectory_, prefix(log.t_s), prefix(log.y_m), prefix(log.y_ref_m));
   return report;
 }
 

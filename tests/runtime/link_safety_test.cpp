@@ -1,6 +1,8 @@
 // What the loop does when the link misbehaves (issue "safe on a real bench"), on the scripted
 // in-process bench: deterministic, simulated time.
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -125,6 +127,27 @@ TEST(LinkSafety, AStopAfterCtrlCCarriesAFreshSeq) {
   const RunReport r = RunScripted(&bench, &interrupt);
   ASSERT_EQ(r.stop, StopKind::kInterrupted);
   ExpectFreshRepeatedStop(bench);
+}
+
+// The tracking metrics are the trajectory's, up to the stop: the braking after Ctrl-C holds
+// another reference (the position at the stop), and its samples are logged but not counted.
+TEST(LinkSafety, TrackingAfterCtrlCCountsTheSamplesUpToTheStopOnly) {
+  test::ScriptedBench bench;
+  std::atomic<bool> interrupt{false};
+  bench.interrupt = &interrupt;
+  bench.interrupt_at = 300;
+  const RunReport r = RunScripted(&bench, &interrupt);
+  ASSERT_EQ(r.stop, StopKind::kInterrupted);
+  ASSERT_NE(r.brake.end, BrakeEnd::kNone);
+  double max_error = 0.0;
+  std::size_t tracked = 0;
+  for (std::size_t k = 0; k < r.log.size(); ++k) {
+    if (r.log.t_s[k] > r.stop_time_s + 1e-9) continue;
+    ++tracked;
+    max_error = std::max(max_error, std::abs(r.log.y_m[k] - r.log.y_ref_m[k]));
+  }
+  EXPECT_LT(tracked, r.log.size()) << "the braking samples are in the log";
+  EXPECT_DOUBLE_EQ(r.metrics.max_error_m, max_error);
 }
 
 TEST(LinkSafety, TheLastCommandIsARepeatedStop) {
