@@ -51,6 +51,7 @@ struct Args {
   std::string log_path;
   std::string rig_path;
   std::uint64_t seed{1};
+  double mass_kg{0.0};  // 0: --bench sim's rig mass, or unknown on a real bench
   bool rt{false};
   int rt_priority{80};
   int cpu{-1};
@@ -108,9 +109,12 @@ int Run(const Args& args) {
 
   std::unique_ptr<rig::VirtualRig> plant;
   std::unique_ptr<runtime::Bench> bench;
+  double sim_mass_kg = 0.0;
   if (args.bench == "sim") {
-    const rig::RigParams params =
+    rig::RigParams params =
         args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
+    if (args.mass_kg > 0.0) params.mass_kg = args.mass_kg;  // put on the virtual carriage
+    sim_mass_kg = params.mass_kg;
     plant = std::make_unique<rig::VirtualRig>(params, rig::VirtualRigOptions{.seed = args.seed});
     bench = std::make_unique<runtime::InProcessBench>(
         plant.get(),
@@ -132,6 +136,7 @@ int Run(const Args& args) {
   options.controller.brake.enabled = !args.no_brake;
   options.controller.metadata.emplace_back("trajectory", trajectory_note);
   options.controller.metadata.emplace_back("realtime", realtime.text);
+  options.controller.carriage_mass_kg = args.mass_kg > 0.0 ? args.mass_kg : sim_mass_kg;
   runtime::RunReport r;
   try {
     r = runtime::RunSession(bench.get(), gains, args.gains_path, trajectory, options,
@@ -224,6 +229,11 @@ int main(int argc, char** argv) {
   app.add_option("--log", args.log_path, "Write the run here (pneumo.log/1 CSV)");
   app.add_option("--rig", args.rig_path, "--bench sim: rig parameters (pneumo.rig/1)")
       ->check(CLI::ExistingFile);
+  app.add_option("--mass-kg", args.mass_kg,
+                 "The mass on the carriage, written in the log as mass_kg (identify's prior); with "
+                 "--bench sim also the virtual rig's (default: the rig's); on a real bench, "
+                 "without it the gains' nominal mass is written, and said so in the log")
+      ->check(pneumo::apps::Positive());
   app.add_option("--seed", args.seed, "--bench sim: sensor noise seed")
       ->check(pneumo::apps::NotNegative())
       ->capture_default_str();

@@ -506,7 +506,11 @@ RunReport Controller::Finish() {
   model::RigLog& log = report.log;
   const model::Model& m = gains_.model;
   log.rig = std::string("pneumo-run on ") + bench_->description();
-  log.mass_kg = m.mechanics.mass_kg;
+  log.mass_kg = options_.carriage_mass_kg > 0.0 ? options_.carriage_mass_kg : m.mechanics.mass_kg;
+  if (!(options_.carriage_mass_kg > 0.0))
+    log.metadata.emplace_back("mass_source",
+                              "the gains' nominal mass: pneumo-run was not told the carriage's "
+                              "(--mass-kg)");
   log.supply_pressure_Pa = m.supply_pressure_Pa;
   log.exhaust_pressure_Pa = m.exhaust_pressure_Pa;
   log.temperature_K = m.gas.temperature_K;

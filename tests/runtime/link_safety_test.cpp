@@ -150,6 +150,34 @@ TEST(LinkSafety, TrackingAfterCtrlCCountsTheSamplesUpToTheStopOnly) {
   EXPECT_DOUBLE_EQ(r.metrics.max_error_m, max_error);
 }
 
+// formats.md: a log's mass_kg is the mass the operator put on the carriage (identify's prior),
+// not the gains' nominal one, unless nobody said; then the log says so.
+TEST(RunLog, CarriesTheCarriagesMassWhenToldAndSaysSoWhenNot) {
+  const auto mass_source = [](const model::RigLog& log) {
+    for (const auto& [k, v] : log.metadata)
+      if (k == "mass_source") return v;
+    return std::string();
+  };
+  {
+    test::ScriptedBench bench;
+    const RunReport r = RunScripted(&bench);
+    ASSERT_TRUE(r.log.mass_kg);
+    EXPECT_EQ(*r.log.mass_kg, test::HandTunedGains().model.mechanics.mass_kg);
+    EXPECT_THAT(mass_source(r.log), HasSubstr("not told the carriage's (--mass-kg)"));
+  }
+  {
+    test::ScriptedBench bench;
+    SessionOptions options;
+    options.gate.allow_unverified = true;
+    options.controller.carriage_mass_kg = 17.0;
+    const RunReport r = RunSession(&bench, test::HandTunedGains(), "hand.json",
+                                   model::PaperTrajectory(), options, nullptr);
+    ASSERT_TRUE(r.log.mass_kg);
+    EXPECT_EQ(*r.log.mass_kg, 17.0);
+    EXPECT_EQ(mass_source(r.log), "");
+  }
+}
+
 TEST(LinkSafety, TheLastCommandIsARepeatedStop) {
   test::ScriptedBench bench;
   const RunReport r = RunScripted(&bench);

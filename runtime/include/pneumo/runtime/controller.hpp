@@ -62,6 +62,9 @@ struct ControllerOptions {
   bool unverified{false};            // written in the log metadata as "unverified: true"
   std::string gains_name;            // written in the log metadata when not empty
   std::vector<std::pair<std::string, std::string>> metadata;  // more log metadata lines
+  // The mass on the carriage, the log's mass_kg (formats.md: what the operator put on it, the
+  // prior identify starts from); 0: not known, the gains' nominal mass is written and said so.
+  double carriage_mass_kg{0.0};
 };
 
 enum class StopKind { kCompleted, kTripped, kInterrupted };
