@@ -29,11 +29,15 @@ class SilentBench final : public Bench {
   double sample_time_s() const override { return inner_->sample_time_s(); }
   WaitStatus Wait(std::int64_t deadline_ns, BenchSample* out) noexcept override {
     const WaitStatus s = inner_->Wait(deadline_ns, out);
+    if (stop_sent_) ++periods_after_stop_;
     return ++samples_ >= silent_after_ ? WaitStatus::kTimeout : s;
   }
   bool Send(const model::BenchCommand& command) noexcept override {
+    stop_sent_ = stop_sent_ || (command.flags & model::kCommandStop) != 0;
     return samples_ >= silent_after_ ? true : inner_->Send(command);
   }
+  // The bench's periods that passed while the controller listened after its stop (the rig ran on).
+  long periods_after_stop() const { return periods_after_stop_; }
   std::int64_t now_ns() const noexcept override { return inner_->now_ns(); }
   BenchCounters counters() const noexcept override { return inner_->counters(); }
   const char* description() const noexcept override { return "sim, silent"; }
@@ -42,6 +46,8 @@ class SilentBench final : public Bench {
   InProcessBench* inner_;
   long silent_after_;
   long samples_{};
+  bool stop_sent_{};
+  long periods_after_stop_{};
 };
 
 struct Case {
@@ -71,7 +77,9 @@ void Measure(const Case& c) {
                                  model::PaperTrajectory(), options, &rig->interrupt);
   // trace[k] is the state after period k, i.e. at sample k + 1.
   const long controlled = static_cast<long>(trace.size());
-  for (int k = 0; k < 250; ++k) rig->plant.Advance(0.0, kTs);  // valves at null, 1 s
+  // Valves at null until 1 s after the stop (the silent rig ran on while the controller listened).
+  const long after_stop = c.silent_after >= 0 ? silent.periods_after_stop() : 0;
+  for (long k = after_stop; k < 250; ++k) rig->plant.Advance(0.0, kTs);
   const long trip = std::lround(r.stop_time_s / kTs);
   const long onset = c.onset_at_trip ? trip : kOnset;
   const double y0 = trace[onset - 1].y_m;
