@@ -7,7 +7,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh build >/dev/null
+echo "building (about 9 minutes on 2 cores the first time; output in build/build.log) ..."
+mkdir -p build
+bash scripts/build.sh build >build/build.log 2>&1 || { tail -n 40 build/build.log; exit 1; }
 mkdir -p out
 set -x
 build/apps/pneumo pipeline data/logs/tracking_17kg.csv data/logs/tracking_27kg.csv \
