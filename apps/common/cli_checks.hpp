@@ -1,4 +1,4 @@
-// Checks on option values that CLI11's own validators let through: NaN and infinities pass its
+// Checks on option values that CLI11's own validators let through (and one on paths): NaN and infinities pass its
 // range checks (every comparison with NaN is false), and "-5" wraps around into an unsigned
 // option. Each runs on the text before conversion. Shared by pneumo, pneumo-rig and pneumo-run;
 // CLI11 puts the flag's name before the message ("--mass: must be > 0, found -1").
@@ -6,7 +6,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
 #include <string>
+#include <system_error>
 
 #include <CLI/CLI.hpp>
 
@@ -49,6 +52,16 @@ inline CLI::Validator FiniteRange(double lower, double upper) {
         return {};
       },
       "IN [" + CLI::detail::to_string(lower) + ", " + CLI::detail::to_string(upper) + "]");
+}
+
+// `output` (written by `output_flag`) is not the file `input` (read through `input_flag`; empty:
+// none), compared by identity (a hard link or another spelling is the same file).
+inline void CheckNotTheInput(const std::string& output_flag, const std::string& output,
+                             const std::string& input_flag, const std::string& input) {
+  std::error_code ec;
+  if (input.empty() || !std::filesystem::equivalent(output, input, ec) || ec) return;
+  throw std::runtime_error(output_flag + ": " + output + " is also the " + input_flag +
+                           " file (an input): refusing to overwrite it");
 }
 
 inline CLI::Validator NotNegative() {

@@ -25,6 +25,8 @@ struct FlowArgs {
 void RunFlow(const FlowArgs& args) {
   const rig::RigParams params =
       args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
+  // -o must not be the --rig file it reads (pneumo's CheckOutputsApart, for the one input here).
+  apps::CheckNotTheInput("-o", args.output_path, "--rig", args.rig_path);
   model::CheckWritable(args.output_path);
   rig::FlowBenchOptions options;
   options.seed = args.seed;

@@ -39,6 +39,8 @@ void RunRecord(const RecordArgs& args) {
                                                 std::to_string(args.duration_s) + " s)");
   rig::RigParams params =
       args.rig_path.empty() ? rig::DefaultRigParams() : rig::ReadRigParams(args.rig_path);
+  // -o must not be the --rig file it reads (pneumo's CheckOutputsApart, for the one input here).
+  apps::CheckNotTheInput("-o", args.output_path, "--rig", args.rig_path);
   model::CheckWritable(args.output_path);  // before the experiment, not after
   if (args.mass_kg > 0.0) params.mass_kg = args.mass_kg;
   rig::TrackingExperimentOptions options =

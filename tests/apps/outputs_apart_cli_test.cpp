@@ -155,3 +155,22 @@ TEST(OutputsApart, ThePipelineRefusesAnInputAmongItsOutputFiles) {
 }
 
 }  // namespace
+
+namespace {
+
+const std::string kRigCli = PNEUMO_BINARY_DIR "/apps/pneumo-rig";
+
+TEST(OutputsApart, TheRigsRecordAndFlowRefuseToWriteOverTheirRigFile) {
+  const fs::path dir = TempDir();
+  const std::string rig = (dir / "rig.json").string();
+  ASSERT_EQ(RunCommand(kRigCli + " defaults -o " + rig).exit_code, 0);
+  const std::string before = Read(rig);
+  fs::create_hard_link(rig, dir / "link.json");
+  ExpectRefused(kRigCli + " record --rig " + rig + " --duration 1 -o " + rig,
+                {"-o: " + rig + " is also the --rig file (an input): refusing to overwrite it"});
+  ExpectRefused(kRigCli + " flow --rig " + rig + " -o " + (dir / "link.json").string(),
+                {"link.json is also the --rig file (an input)"});
+  EXPECT_EQ(Read(rig), before);
+}
+
+}  // namespace
