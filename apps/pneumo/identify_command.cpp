@@ -221,6 +221,8 @@ int RunIdentify(const IdentifyArgs& args) {
     } else if (result.valve_lag_s > 0.0) {
       std::printf("valve lag: %.3g ms (--valve-lag-ms)\n", 1e3 * result.valve_lag_s);
     }
+    if (!result.mass_prior_note.empty())
+      std::printf("mass prior: %s\n", result.mass_prior_note.c_str());
     if (!result.dead_volumes_note.empty())
       std::printf("dead volumes: %s\n", result.dead_volumes_note.c_str());
     PrintFit("fit:", result.logs);

@@ -290,6 +290,13 @@ IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Mode
                   problem->message);
   }
   result.valve_lag_s = asked.valve_lag_s;  // the fitted one once fitted
+  for (const auto& log : logs) {  // formats.md: mass_kg is the operator's; without it, say so
+    if (log.log.mass_kg) continue;
+    char note[160];
+    std::snprintf(note, sizeof note, "%s gives no mass_kg: its mass prior is the initial model's %g kg (+-%g %%)",
+                  log.name.c_str(), initial.mechanics.mass_kg, 100.0 * options.mass_prior_rel);
+    result.mass_prior_note += (result.mass_prior_note.empty() ? "" : "; ") + std::string(note);
+  }
   bool has_negative = false, has_positive = false;
   for (const auto& log : logs)
     for (double u : log.log.u_V) has_negative |= u < 0.0, has_positive |= u > 0.0;

@@ -63,6 +63,7 @@ nlohmann::json ResultToJson(const IdentifyResult& r) {
     }
     fit["valve_lag"] = lag;
   }
+  if (!r.mass_prior_note.empty()) fit["mass_prior_note"] = r.mass_prior_note;
   if (!r.dead_volumes_note.empty())
     fit["dead_volumes"] = {{"estimated", r.dead_volumes_estimated}, {"note", r.dead_volumes_note}};
   fit["degree_criterion"] =

@@ -37,6 +37,31 @@ std::string ReadText(const std::filesystem::path& path) {
   return s.str();
 }
 
+// formats.md: mass_kg is the mass the operator put on the carriage, identify's prior. A log
+// without it gets the initial model's mass as its prior, and the output says so.
+TEST(IdentifyCommand, SaysWhichLogGaveNoMassAndWhatPriorItGot) {
+  const auto dir = TempDir();
+  const std::string log = (dir / "nomass.csv").string();
+  {
+    std::ifstream in(kData + "/logs/tracking_17kg.csv");
+    std::ofstream out(log);
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("# mass_kg:", 0) != 0) out << line << "\n";
+  }
+  const pneumo::model::Model initial = pneumo::model::ReadModel(kData + "/nominal_model.json");
+  const Output r = RunCommand(kPneumo + " identify " + log + " --initial " + kData +
+                              "/nominal_model.json --flow " + kData + "/flow_bench_P.csv " +
+                              kData + "/flow_bench_N.csv -o " + (dir / "model.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  char expected[160];
+  std::snprintf(expected, sizeof expected, "its mass prior is the initial model's %g kg",
+                initial.mechanics.mass_kg);
+  EXPECT_THAT(r.out, HasSubstr("mass prior: " + log + " gives no mass_kg: "));
+  EXPECT_THAT(r.out, HasSubstr(expected));
+  const pneumo::model::Model m = pneumo::model::ReadModel((dir / "model.json").string());
+  EXPECT_THAT(m.fit.at("mass_prior_note").get<std::string>(), HasSubstr(expected));
+}
+
 TEST(IdentifyCommand, WritesAModelThatReadsBackWithFitAndProvenance) {
   const auto dir = TempDir();
   const std::string log = kData + "/logs/tracking_17kg.csv";

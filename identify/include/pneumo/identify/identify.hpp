@@ -210,6 +210,8 @@ struct IdentifyResult {
   // (sd 41 % / 63 %)".
   bool dead_volumes_estimated{false};
   std::string dead_volumes_note;
+  // The logs without `# mass_kg` and the prior their mass then started from; empty when all give it.
+  std::string mass_prior_note;
   // With one valve benched: which chamber was tied to the benched valve's flows, and how closely.
   std::string valve_prior_note;
   // The spool lag the logs' u went through (IdentifyOptions::valve_lag_s or its estimate), and
