@@ -39,6 +39,7 @@ extern "C" void OnSigint(int) { g_interrupted.store(true); }
 void StopOnSignals() {
   struct sigaction action {};
   action.sa_handler = OnSigint;
+  action.sa_flags = SA_RESTART;  // the run's last prints are not cut short by a second signal
   sigemptyset(&action.sa_mask);
   for (const int signal_number : {SIGINT, SIGTERM, SIGHUP, SIGQUIT})
     ::sigaction(signal_number, &action, nullptr);
@@ -170,6 +171,9 @@ int Run(const Args& args) {
               static_cast<unsigned long long>(s.bench.old_seq),
               static_cast<unsigned long long>(s.bench.send_failed));
   std::printf("        command lag (seq - 1 - applied_seq): %s\n", s.CommandLagText().c_str());
+  if (s.bench.other_sender > 0)
+    std::printf("        %llu datagrams came from another host than the bench's (dropped)\n",
+                static_cast<unsigned long long>(s.bench.other_sender));
   if (s.stop_resends > 0)
     std::printf("        the bench sent %zu measurements after the stop: each was answered by "
                 "another stop\n", s.stop_resends);

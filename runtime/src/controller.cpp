@@ -154,6 +154,13 @@ Controller::Controller(Bench* bench, const model::Gains& gains,
       b.rest_samples < 1)
     throw std::invalid_argument(
         "controller: braking needs 0 < max_time_s <= 5 s, rest_velocity_m_s > 0, rest_samples >= 1");
+  // A delay that persists moves the arrivals' median after kArrivalWindow / 2 samples: a longer
+  // run of late samples could never be seen.
+  if (options.limits.max_consecutive_late < 1 ||
+      options.limits.max_consecutive_late > static_cast<int>(kArrivalWindow / 2))
+    throw std::invalid_argument("controller: max_consecutive_late must be in [1, " +
+                                std::to_string(kArrivalWindow / 2) +
+                                "] (half the window the arrivals are judged over)");
   if (!(b.bandwidth_rad_s > 0.0 && b.bandwidth_rad_s * gains.controller.sample_time_s <= 0.5))
     throw std::invalid_argument("controller: the brake's bandwidth must be in (0, 0.5 / Ts]");
   // dF/du from eq. 14's B0 (of s'' per V, with lambda = 0 s'' = dF/dt / M) at mid-stroke and
@@ -230,8 +237,7 @@ std::uint32_t Controller::FreshSeq() const noexcept {
 
 void Controller::Send(const model::BenchCommand& command) noexcept {
   if (command.flags & model::kCommandStop) {
-    // The counters as of the first stop: a bench that ends at once makes the repeats fail
-    // (ICMP port unreachable), which is no failure of the run.
+    // The counters as of the first stop: what the link did during the run, not after it.
     (void)bench_->Send(command);
     stats_.bench = bench_->counters();
     stop_sent_ = true;
@@ -485,10 +491,15 @@ void Controller::ConfirmStop() noexcept {
     BenchSample sample;
     const WaitStatus status = bench_->Wait(bench_->now_ns() + period_ns_, &sample);
     if (status == WaitStatus::kClosed) return;  // the bench has stopped
-    if (status != WaitStatus::kSample || !model::SeqNewer(sample.seq, newest)) continue;
-    newest = sample.seq;
+    if (status == WaitStatus::kBadSensor) {  // still sending (non-finite values): not stopped
+      newest = model::NextSeq(newest);
+    } else if (status == WaitStatus::kSample && model::SeqNewer(sample.seq, newest)) {
+      newest = sample.seq;
+    } else {
+      continue;
+    }
     ++stats_.stop_resends;
-    SendStop(bench_, sample.seq);
+    SendStop(bench_, newest);
   }
 }
 

@@ -173,30 +173,39 @@ BenchSample UdpBench::Start(const std::atomic<bool>* interrupt) {
   const int window = std::max(options_.clock_window_samples, 3);
   std::vector<BenchSample> got;
   got.reserve(static_cast<std::size_t>(window));
-  // Once the bench sends, a refusal must also stop it (its watchdog only nulls the valves).
+  // Once a hello is out the bench may have begun (pneumo-rig serve starts on it): a refusal
+  // stops it too (its watchdog only nulls the valves). A stop is honoured whatever its seq.
+  bool said_hello = false;
+  const auto stop_seq = [&] { return got.empty() ? 0u : model::NextSeq(got.back().seq); };
   const auto fail = [&](const std::string& why) {
-    if (!got.empty()) SendStop(this, model::NextSeq(got.back().seq));
+    if (said_hello) SendStop(this, stop_seq());
     return std::runtime_error(description_ + ": " + why);
   };
   for (;;) {
     // Checked at least every 50 ms (the hellos' period) or every measurement.
     if (interrupt != nullptr && interrupt->load()) {
-      if (!got.empty()) SendStop(this, model::NextSeq(got.back().seq));
+      if (said_hello) SendStop(this, stop_seq());
       throw StartInterrupted(description_ + ": interrupted during the session start" +
-                             (got.empty() ? std::string(" (no measurement yet)")
-                                          : " (the bench was sent a stop)"));
+                             (said_hello ? std::string(" (the bench was sent a stop)")
+                                         : " (before the first hello)"));
     }
     const std::int64_t now = MonotonicNs();
     if (now >= give_up) {
       throw fail(got.empty() ? "no measurement from the bench within " +
                                    std::to_string(options_.connect_timeout_s) +
-                                   " s (is pneumo-rig serve running on that port?)"
+                                   " s (is pneumo-rig serve running on that port?" +
+                                   (counters_.other_sender > 0
+                                        ? " " + std::to_string(counters_.other_sender) +
+                                              " datagrams came from other hosts, dropped"
+                                        : std::string()) +
+                                   ")"
                              : "only " + std::to_string(got.size()) + " of " +
                                    std::to_string(window) + " measurements within " +
                                    std::to_string(options_.connect_timeout_s) + " s");
     }
     if (got.empty() && now >= next_hello) {
       (void)Send({.seq = 0, .u_V = 0.0, .flags = 0});  // hello: the bench learns our address
+      said_hello = true;
       next_hello = now + 50'000'000;
     }
     BenchSample s;

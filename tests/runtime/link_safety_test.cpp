@@ -87,6 +87,45 @@ TEST(LinkSafety, AStopLostInABurstIsSentAgainWhileTheBenchRunsOn) {
   EXPECT_EQ(bench.Wait(0, &s), WaitStatus::kClosed) << "the bench got the second stop";
 }
 
+// The bench that did not get the stop goes on sending, here non-finite values only: each is
+// answered by another stop all the same.
+TEST(LinkSafety, AStopLostInABurstIsSentAgainWhenTheBenchSendsOnlyNonFiniteValues) {
+  test::ScriptedBench bench;
+  bench.drop_stops = kStopRepeats;
+  bench.nan_after_stop = true;
+  const RunReport r = RunScripted(&bench);
+  EXPECT_EQ(r.stats.stop_resends, 1u);
+  ASSERT_EQ(bench.stops().size(), 2u * kStopRepeats);
+  EXPECT_TRUE(model::SeqNewer(bench.stops().back().seq, bench.stops().front().seq));
+  BenchSample s;
+  EXPECT_EQ(bench.Wait(0, &s), WaitStatus::kClosed) << "the bench got the second stop";
+}
+
+// A delay that persists (3 ms, more than the 2 ms tolerance) trips before the arrivals' median
+// takes it in: 25 late samples in a row.
+TEST(LinkSafety, ASustainedDelayTripsOnLateSamples) {
+  test::ScriptedBench bench;
+  bench.delay_from = 400;
+  bench.delay_ns = 3'000'000;
+  const RunReport r = RunScripted(&bench);
+  ASSERT_EQ(r.stop, StopKind::kTripped) << r.StopMessage();
+  EXPECT_EQ(r.trip.reason, TripReason::kLateSamples);
+  EXPECT_EQ(r.stats.late, 25u);
+}
+
+TEST(LinkSafety, ALateRunLongerThanHalfTheArrivalWindowIsRefused) {
+  test::ScriptedBench bench;
+  SessionOptions options;
+  options.gate.allow_unverified = true;
+  options.use_custom_limits = true;
+  options.limits = DefaultSafetyLimits(test::HandTunedGains().model);
+  options.limits.max_consecutive_late = 32;
+  EXPECT_THROW((void)RunSession(&bench, test::HandTunedGains(), "hand.json",
+                                model::PaperTrajectory(), options, nullptr),
+               std::invalid_argument);
+  EXPECT_EQ(bench.starts, 0) << "refused before the bench started";
+}
+
 TEST(LinkSafety, AStopThatArrivesIsNotSentAgain) {
   test::ScriptedBench bench;
   const RunReport r = RunScripted(&bench);

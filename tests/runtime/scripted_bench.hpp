@@ -33,6 +33,9 @@ class ScriptedBench final : public runtime::Bench {
   std::int64_t early_ns = 0;
   double clock_scale = 1.0;     // the controller's clock runs this much faster than the bench's
   int drop_stops = 0;           // this many stop commands are lost (a burst), the rest arrive
+  bool nan_after_stop = false;  // from the first stop sent on, every datagram is non-finite
+  long delay_from = -1;         // from that Wait() on, every sample arrives delay_ns late
+  std::int64_t delay_ns = 0;
 
   explicit ScriptedBench(double initial_position_m = -0.125, double sample_time_s = 0.004)
       : rig_(rig::DefaultRigParams(), {.seed = 5}),
@@ -60,10 +63,15 @@ class ScriptedBench final : public runtime::Bench {
     const runtime::WaitStatus w = inner_.Wait(deadline_ns, out);
     if (w == runtime::WaitStatus::kSample) *out = Outward(*out);
     if (w == runtime::WaitStatus::kSample && waits_ == early_at) out->arrival_ns -= early_ns;
+    if (w == runtime::WaitStatus::kSample && delay_from >= 0 && waits_ >= delay_from)
+      out->arrival_ns += delay_ns;
+    if (w == runtime::WaitStatus::kSample && nan_after_stop && stop_seen_)
+      return runtime::WaitStatus::kBadSensor;
     return w;
   }
   [[nodiscard]] bool Send(const model::BenchCommand& command) noexcept override {
     if (sent.size() < sent.capacity()) sent.push_back(command);
+    stop_seen_ = stop_seen_ || (command.flags & model::kCommandStop) != 0;
     if ((command.flags & model::kCommandStop) && drop_stops > 0) {
       --drop_stops;
       return true;
@@ -135,6 +143,7 @@ class ScriptedBench final : public runtime::Bench {
   rig::VirtualRig rig_;
   runtime::InProcessBench inner_;
   long waits_ = 0;
+  bool stop_seen_ = false;
   std::uint32_t pending_status_ = 0;
 };
 

@@ -170,9 +170,13 @@ std::vector<model::BenchCommand> PlayStart(FakeBench* fake, int window,
     }
     if (k == 3 && interrupt_after_3 != nullptr) {  // Ctrl-C once the bench has begun
       interrupt_after_3->store(true);
-      fake->Send(4, t_of(4));
-      for (int i = 0; i < 4; ++i)  // the answer to 4, then the stops
-        if (const auto c = fake->Receive()) commands.push_back(*c);
+      fake->Send(4, t_of(4));  // Start may see the flag before or after it answers this one
+      for (int stops = 0; stops < kStopRepeats;) {
+        const auto c = fake->Receive();
+        if (!c) break;
+        commands.push_back(*c);
+        stops += (c->flags & model::kCommandStop) != 0;
+      }
       return commands;
     }
   }
@@ -229,12 +233,34 @@ TEST(UdpBench, ACtrlCDuringTheStartStopsTheBenchThatHasBegun) {
   ASSERT_GE(commands.size(), 2u);
   const model::BenchCommand& stop = commands.back();
   EXPECT_EQ(stop.flags, model::kCommandStop);
-  EXPECT_EQ(stop.seq, 5u) << "newer than every command sent";
+  for (const auto& c : commands) {
+    if (c.flags == 0 && c.seq != 0) {
+      EXPECT_TRUE(model::SeqNewer(stop.seq, c.seq)) << "the stop is newer than answer " << c.seq;
+    }
+  }
   for (const auto& c : commands) {
     if (c.flags == 0) {
       EXPECT_EQ(c.u_V, 0.0) << "no control command before the loop";
     }
   }
+}
+
+// pneumo-rig serve starts a session on the hello: a Ctrl-C before any measurement stops it.
+TEST(UdpBench, ACtrlCAfterTheHelloSendsAStop) {
+  FakeBench fake;
+  UdpBench bench({.host = "127.0.0.1", .port = fake.port()});
+  std::atomic<bool> interrupt{false};
+  auto started = std::async(std::launch::async, [&] { return bench.Start(&interrupt); });
+  const auto hello = fake.Receive();
+  ASSERT_TRUE(hello);
+  EXPECT_EQ(hello->flags, 0u);
+  interrupt.store(true);
+  std::optional<model::BenchCommand> c;
+  while ((c = fake.Receive()) && c->flags == 0) {  // a hello sent before the flag was seen
+  }
+  ASSERT_TRUE(c) << "no stop";
+  EXPECT_EQ(c->flags, model::kCommandStop);
+  EXPECT_THROW((void)started.get(), StartInterrupted);
 }
 
 TEST(UdpBench, ACtrlCBeforeAnyMeasurementEndsTheStart) {
