@@ -292,10 +292,11 @@ IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Mode
   result.valve_lag_s = asked.valve_lag_s;  // the fitted one once fitted
   for (const auto& log : logs) {  // formats.md: mass_kg is the operator's; without it, say so
     if (log.log.mass_kg) continue;
-    char note[160];
-    std::snprintf(note, sizeof note, "%s gives no mass_kg: its mass prior is the initial model's %g kg (+-%g %%)",
-                  log.name.c_str(), initial.mechanics.mass_kg, 100.0 * options.mass_prior_rel);
-    result.mass_prior_note += (result.mass_prior_note.empty() ? "" : "; ") + std::string(note);
+    char prior[96];  // the numbers only: a log's path has no length limit
+    std::snprintf(prior, sizeof prior, "%g kg (+-%g %%)", initial.mechanics.mass_kg,
+                  100.0 * options.mass_prior_rel);
+    result.mass_prior_note += (result.mass_prior_note.empty() ? "" : "; ") + log.name +
+                              " gives no mass_kg: its mass prior is the initial model's " + prior;
   }
   bool has_negative = false, has_positive = false;
   for (const auto& log : logs)
@@ -443,6 +444,7 @@ IdentifyResult IdentifyOnce(const std::vector<NamedLog>& logs, const model::Mode
   const std::size_t first_mass = names.size() - prepared.size();
   for (std::size_t l = 0; l < logs.size(); ++l) {
     LogFit f = EvaluateFit(result.model, logs[l], values[first_mass + l], options);
+    f.mass_prior_kg = prepared[l].mass_prior_kg;  // the fit's (EvaluateFit's is the model's)
     f.mass_std_kg = result.parameters[first_mass + l].std_dev;
     masses.push_back(f.mass_kg);
     mass_std.push_back(f.mass_std_kg);

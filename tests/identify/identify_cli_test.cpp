@@ -41,7 +41,10 @@ std::string ReadText(const std::filesystem::path& path) {
 // without it gets the initial model's mass as its prior, and the output says so.
 TEST(IdentifyCommand, SaysWhichLogGaveNoMassAndWhatPriorItGot) {
   const auto dir = TempDir();
-  const std::string log = (dir / "nomass.csv").string();
+  // A long path: the note is not cut short (it was, at 160 characters).
+  const std::filesystem::path deep = dir / std::string(120, 'd');
+  std::filesystem::create_directories(deep);
+  const std::string log = (deep / "nomass.csv").string();
   {
     std::ifstream in(kData + "/logs/tracking_17kg.csv");
     std::ofstream out(log);
@@ -60,6 +63,9 @@ TEST(IdentifyCommand, SaysWhichLogGaveNoMassAndWhatPriorItGot) {
   EXPECT_THAT(r.out, HasSubstr(expected));
   const pneumo::model::Model m = pneumo::model::ReadModel((dir / "model.json").string());
   EXPECT_THAT(m.fit.at("mass_prior_note").get<std::string>(), HasSubstr(expected));
+  ASSERT_EQ(m.fit.at("logs").size(), 1u);
+  EXPECT_EQ(m.fit.at("logs")[0].at("mass_prior_kg").get<double>(), initial.mechanics.mass_kg)
+      << "the prior the fit used, not the fitted model's mass";
 }
 
 TEST(IdentifyCommand, WritesAModelThatReadsBackWithFitAndProvenance) {
